@@ -281,14 +281,6 @@ fn transpose_times(m: [[f64; 3]; 3], x: [f64; 3]) -> [f64; 3] {
     [0, 1, 2].map(|j| (0..3).map(|i| m[i][j] * x[i]).sum())
 }
 
-/// `Rᵀ x` for a matrix of nodes.
-fn transpose_apply(g: &mut Graph, m: &[[Id; 3]; 3], x: V3) -> V3 {
-    [0, 1, 2].map(|j| {
-        let col = [m[0][j], m[1][j], m[2][j]];
-        g.dot(col, x)
-    })
-}
-
 /// A rotation about a constant unit axis by an angle given as its cosine and sine.
 #[derive(Debug, Clone, Copy)]
 struct Turn {
@@ -593,24 +585,6 @@ fn moved(g: &mut Graph, zero: &Zero, r_t: &[[Id; 3]; 3], x: [f64; 3]) -> V3 {
     g.mv(r_t, local)
 }
 
-/// `R_gᵀ x = R_0 R_Tᵀ x`.
-fn moved_back(g: &mut Graph, zero: &Zero, r_t: &[[Id; 3]; 3], x: V3) -> V3 {
-    let local = transpose_apply(g, r_t, x);
-    let r0 = g.m3(zero.rotation);
-    g.mv(&r0, local)
-}
-
-/// A unit vector across `h`.
-fn across(h: [f64; 3]) -> [f64; 3] {
-    let e = if h[0].abs() < 0.9 {
-        [1.0, 0.0, 0.0]
-    } else {
-        [0.0, 1.0, 0.0]
-    };
-    let x = perpendicular(h, e);
-    scale(1.0 / norm(x), x)
-}
-
 /// Six joints, a spherical wrist at `w`: the wrist centre fixes joints 1 (two ways), 3 (two
 /// ways) and 2; the rotation left for the wrist fixes joints 4 and 5 (two ways) and 6.
 fn spherical_wrist(g: &mut Graph, zero: &Zero, w: [f64; 3], choice: &Choice) -> Derivation {
@@ -838,10 +812,16 @@ fn three_parallel(g: &mut Graph, zero: &Zero, w: [f64; 3], choice: &Choice) -> D
     let sign4 = dot(a[3].h, h2).signum();
     let p1 = g.v3(a[0].p);
     let p2 = g.v3(a[1].p);
-    let x2 = across(h2);
     let mut branches = Vec::new();
+    // w − p4, the wrist centre from axis 4.
+    let offset = g.v3(sub(w, a[3].p));
+    let lean = Lean::new(&a, w);
     for Shoulder { turn: t1, back } in shoulder(g, zero, w, p_w, choice.bit(2)) {
         let q1 = g.atan2(t1.sin, t1.cos);
+        // The wrist centre, R1ᵀ(p_w − p1) + p1, and from joint 2.
+        let centre = g.vadd(back, p1);
+        let from_2 = g.vsub(centre, p2);
+        let toward = lean.pair(g, from_2);
         let h2v = g.v3(h2);
         let h2_moved = t1.apply(g, h2v);
         // (R5 h6)·h2 = (R_g h6)·(R1 h2): a linear equation in joint 5's cosine and sine.
@@ -868,26 +848,31 @@ fn three_parallel(g: &mut Graph, zero: &Zero, w: [f64; 3], choice: &Choice) -> D
                 sin: sin5,
             };
             let q5 = g.atan2(sin5, cos5);
-            // R6 (R_gᵀ R1 h2) = R5ᵀ h2.
-            let u = moved_back(g, zero, &r_t, h2_moved);
-            let v = t5.apply_inverse(g, h2v);
-            // Near the singularity joint 6 is fixed only to about ε / |sin q₅|; the turn of
-            // joints 2 to 4 below is read against it and takes up its error.
-            let (t6, q6) = one_rotation(g, h6, u, v);
-            // R234 = R1ᵀ R_g R6ᵀ R5ᵀ, a turn about h2: where it takes x2.
-            let x2v = g.v3(x2);
-            let x = t5.apply_inverse(g, x2v);
-            let x = t6.apply_inverse(g, x);
-            let r0 = g.m3(zero.rotation);
-            let x = transpose_apply(g, &r0, x);
-            let x = g.mv(&r_t, x);
-            let x = t1.apply_inverse(g, x);
-            let (t234, _) = one_rotation(g, h2, x2v, x);
+            // R234 (R5 h6) = R1ᵀ R_g h6: the turn of joints 2 to 4 about h2, then joint 6
+            // read against it. Near the singularity (h6 turned into line with h2) that turn
+            // is fixed only to about ε / |sin q₅|, and joint 6, read against it, takes up its
+            // error in the rotation; joints 2 and 3 reach the point it leaves for them.
+            let h6v = g.v3(h6);
+            let h6_turned = t5.apply(g, h6v);
+            let h6_back = t1.apply_inverse(g, h6_moved);
+            let (x, y) = rotation_pair(g, h2, h6_turned, h6_back);
+            // At the singularity only the sum of this turn and joint 6 is fixed, and the pair
+            // is all rounding: the pair leans toward a turn that leaves joints 2 and 3 a point
+            // they reach ([`Lean`]).
+            let (x, y) = (g.add(x, toward.0), g.add(y, toward.1));
+            let (t234, _) = turn_of_pair(g, h2, (x, y));
+            // R6 e = R5ᵀ R234ᵀ R1ᵀ R_g e for the direction e of h5 × h6, across h6.
+            let [e6, _] = across_last(h5, h6);
+            let e6v = g.v3(e6);
+            let turned6 = moved(g, zero, &r_t, e6);
+            let turned6 = t1.apply_inverse(g, turned6);
+            let turned6 = t234.apply_inverse(g, turned6);
+            let turned6 = t5.apply_inverse(g, turned6);
+            let (x6, y6) = rotation_pair(g, h6, e6v, turned6);
+            let q6 = g.atan2(y6, x6);
             // Joints 2 and 3 take a point p4 of axis 4 to y' = R1ᵀ(p_w − p1) + p1 − R234 (w − p4).
-            let y = g.vadd(back, p1);
-            let wrist = g.v3(sub(w, a[3].p));
-            let wrist = t234.apply(g, wrist);
-            let y = g.vsub(y, wrist);
+            let wrist = t234.apply(g, offset);
+            let y = g.vsub(centre, wrist);
             let y_from_2 = g.vsub(y, p2);
             let d2 = length2(g, y_from_2);
             for t3 in distance(g, a[2].h, a[2].p, a[3].p, a[1].p, d2, choice.bit(0)) {
@@ -911,6 +896,90 @@ fn three_parallel(g: &mut Graph, zero: &Zero, w: [f64; 3], choice: &Choice) -> D
     }
     finish(g, branches)
 }
+
+/// Where the three-parallel arm's turn of joints 2 to 4 leans at its wrist's singularity
+/// ([`three_parallel`]).
+///
+/// There (axis 6 in line with axes 2 to 4, `q₅ = 0` or `π`) only the sum of that turn and
+/// joint 6 is fixed, and the pair the turn is read from is all rounding. Every turn then makes
+/// the rotation, with joint 6 read against it, but not every one leaves joints 2 and 3 a point
+/// they reach: reachable targets lost branches, many all of them (of 3 000 random UR5 targets
+/// with `q₅` at or within 10⁻¹⁴ of 0 or π, 36 got none and 82 lost their own shoulder's).
+///
+/// So the pair leans toward a turn that leaves them a point well inside their reach. That
+/// point is the wrist centre less the offset `w − p4` (from axis 4 to the wrist centre)
+/// turned; across the axes it is `ρ² = D² + ℓ² − 2 D ℓ cos β` from joint 2, with `D` the
+/// wrist centre's distance, `ℓ` the offset's and `β` the angle between them. The lean's `β`
+/// has `(cos β, sin β) ∝ (D² + ℓ² − m², ℓ (D_max² − D²) / D_max)`, `m² = (r_min² + r_max²) / 2`
+/// from the elbow's least and greatest reach and `D_max = r_max + ℓ`: the offset turned away
+/// from the wrist centre where it is near joint 2, across it at middle distances (where `ρ` is
+/// near `m`), and toward it as the wrist centre nears the end of the reach, where only that
+/// reaches. No root is taken.
+///
+/// The lean is [`SINGULAR_LEAN`] per metre of `D` (within a factor of ten), relative to the
+/// pair, whose two factors are `|sin q₅|` long: it turns the turn by about
+/// `SINGULAR_LEAN / sin² q₅`, which joint 6 takes up but for `SINGULAR_LEAN / |sin q₅|` of
+/// the pose (10⁻¹⁴ at `|sin q₅|` = 10⁻¹⁴, less farther out); closer in, where it decides,
+/// the pose is off by at most its angle times `|sin q₅|`. Measured: every branch of those
+/// targets reaches the pose to 2·10⁻¹⁴, and none loses its own shoulder.
+struct Lean {
+    /// The offset across the axes, `ℓ_⊥`, and it turned by a right angle, `h2 × ℓ_⊥`, both
+    /// scaled by the lean.
+    along: [f64; 3],
+    turned: [f64; 3],
+    h2: [f64; 3],
+    /// `ℓ² − m²`, `ℓ / D_max` and `ℓ D_max`: the lean's angle from `D²`.
+    shift: f64,
+    slope: f64,
+    top: f64,
+}
+
+impl Lean {
+    fn new(axes: &[Axis], w: [f64; 3]) -> Lean {
+        let h2 = axes[1].h;
+        let offset = perpendicular(h2, sub(w, axes[3].p));
+        // The elbow's two links across the axes: its reach is between the difference and the
+        // sum of their lengths.
+        let upper = perpendicular(h2, sub(axes[1].p, axes[2].p));
+        let lower = perpendicular(h2, sub(axes[3].p, axes[2].p));
+        let (l2, m2) = (dot(offset, offset), dot(upper, upper) + dot(lower, lower));
+        let l = l2.sqrt();
+        let farthest = norm(upper) + norm(lower) + l;
+        // The pair below is about ℓ D (D² + ℓ² + m²) long.
+        let k = SINGULAR_LEAN / (l * (l2 + m2));
+        Lean {
+            along: scale(k, offset),
+            turned: scale(k, cross(h2, offset)),
+            h2,
+            shift: l2 - m2,
+            slope: l / farthest,
+            top: l * farthest,
+        }
+    }
+
+    /// The lean's pair for the wrist centre `from_2` from joint 2.
+    fn pair(&self, g: &mut Graph, from_2: V3) -> (Id, Id) {
+        // The turn that takes the offset to the wrist centre, ℓ D (cos, sin), times k.
+        let (along, turned) = (g.v3(self.along), g.v3(self.turned));
+        let (x, y) = (g.dot(along, from_2), g.dot(turned, from_2));
+        // D², the wrist centre's distance across the axes.
+        let h2 = g.v3(self.h2);
+        let height = g.dot(h2, from_2);
+        let up = g.vscale(height, h2);
+        let across = g.vsub(from_2, up);
+        let d2 = length2(g, across);
+        // Turned on by β.
+        let c = add_const(g, d2, self.shift);
+        let s = g.scale(-self.slope, d2);
+        let s = add_const(g, s, self.top);
+        let (cx, sy, cy, sx) = (g.mul(c, x), g.mul(s, y), g.mul(c, y), g.mul(s, x));
+        (g.sub(cx, sy), g.add(cy, sx))
+    }
+}
+
+/// How far the three-parallel arm's turn of joints 2 to 4 leans ([`Lean`]), relative to the
+/// pair it is read from.
+const SINGULAR_LEAN: f64 = 1e-28;
 
 /// `(a + i b)(c + i d)` for angles as cosine and sine.
 fn complex_times(g: &mut Graph, (a, b): (Id, Id), (c, d): (Id, Id)) -> (Id, Id) {

@@ -587,7 +587,11 @@ fn a_base_turned_by_right_angles_costs_the_closed_form_nothing() {
                 _ => {}
             }
         }
-        let residue = constants.iter().find(|c| c.abs() > 0.0 && c.abs() < 1e-12);
+        // Below 1e-20 is the singular wrist's lean (`SINGULAR_LEAN`, 1e-28), put there on
+        // purpose; rounding's residues of the arm's numbers are above.
+        let residue = constants
+            .iter()
+            .find(|c| c.abs() > 1e-20 && c.abs() < 1e-12);
         assert!(
             residue.is_none(),
             "base rpy {rpy:?}: a constant {residue:?}"
@@ -753,4 +757,36 @@ fn a_wrist_centre_where_the_shoulders_meet_keeps_its_branches() {
         reached_at_the_edge(&puma, &numeric, &q, &inside, 1e-4);
     }
     assert!(cases > 250, "only {cases} cases");
+}
+
+/// At and next to the wrist's singularity of a three-parallel arm (the UR5, `q₅` at 0 or π
+/// or within 10⁻¹⁴, where the targets' own rounding is as large as `q₅`) the turn of joints 2
+/// to 4 is free but for its sum with joint 6. Every branch must still reach the pose (to
+/// 1e-12), and every target keep its own shoulder's branches. With the pair alone, of these
+/// 3 000 targets 36 got no branch and 82 lost their own shoulder's.
+#[test]
+fn a_three_parallel_wrist_at_its_singularity_keeps_its_branches() {
+    let ur5 = six_joints("standard", UR5, [0.0; 3]);
+    let numeric = NumericModel::new(&ur5).unwrap();
+    let near = [0.0, 1e-16, 1e-15, 1e-14, PI, PI - 1e-15];
+    let mut next = angles(777);
+    for k in 0..3000 {
+        let q = [next(), next(), next(), next(), near[k % near.len()], next()];
+        let pose = numeric.forward_kinematics(&q);
+        let (_, pairs) = branches(&ur5, pose.as_slice());
+        for (b, alone) in &pairs {
+            for joints in [b, alone] {
+                let err = (numeric.forward_kinematics(joints) - pose).abs().max();
+                assert!(err <= 1e-12, "q = {q:?}: {joints:?} misses by {err:e}");
+            }
+        }
+        let own = pairs
+            .iter()
+            .any(|(b, _)| angle_gap(&b[..1], &q[..1]) < 1e-9);
+        assert!(
+            own,
+            "q = {q:?}: {} branches, none of its shoulder",
+            pairs.len()
+        );
+    }
 }
