@@ -945,7 +945,9 @@ impl Lean {
         let (l2, m2) = (dot(offset, offset), dot(upper, upper) + dot(lower, lower));
         let l = l2.sqrt();
         let farthest = norm(upper) + norm(lower) + l;
-        // The pair below is about ℓ D (D² + ℓ² + m²) long.
+        // The pair below is about ℓ D (D² + ℓ² + m²) long. ℓ is not zero: a wrist centre on
+        // axis 4 would make axes 4, 5 and 6 meet, and the arm a spherical wrist, which
+        // `structure` takes first.
         let k = SINGULAR_LEAN / (l * (l2 + m2));
         Lean {
             along: scale(k, offset),

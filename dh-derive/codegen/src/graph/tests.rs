@@ -188,10 +188,10 @@ fn a_clamped_square_is_itself_zero_or_nan_everywhere() {
                 got[1]
             );
         }
-        let mut folded = Graph::new();
         if x0.is_nan() {
             continue;
         }
+        let mut folded = Graph::new();
         let c = folded.constant(x0 * x0 - 1.0);
         let unit = folded.constant(1.0);
         let f = folded.clamped(c, unit);
@@ -205,8 +205,8 @@ fn a_clamped_square_is_itself_zero_or_nan_everywhere() {
         );
     }
     // Just beyond the tolerance: no square, though the square is only 2⁻⁴² below zero.
-    assert!(clamped_value(-2.0 * bound).is_nan());
-    assert_eq!(clamped_value(-bound), 0.0);
+    assert!(super::clamped(-2.0 * bound, 1.0).is_nan());
+    assert_eq!(super::clamped(-bound, 1.0), 0.0);
 }
 
 /// The root of a negative number is NaN, which no constant can hold: it stays a node (folding
@@ -221,10 +221,6 @@ fn a_negative_numbers_root_stays_a_node() {
     let four = g.constant(4.0);
     let two = g.sqrt(four);
     assert_eq!(g.as_const(two), Some(2.0));
-}
-
-fn clamped_value(square: f64) -> f64 {
-    super::clamped(square, 1.0)
 }
 
 #[test]
