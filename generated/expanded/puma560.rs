@@ -6478,7 +6478,7 @@ impl ::dh_model::BaseParameters<6, 84, 58> for Puma560 {
 #[allow(clippy::approx_constant)]
 impl ::dh_model::ClosedFormIk<6> for Puma560 {
     const STRUCTURE: &'static str = "spherical wrist: axes 2 and 3 parallel, axes 4, 5 and 6 through one point";
-    /// Straight-line code: 100 additions, 172 multiplications, 5 divisions, 10 square roots, 0 sines and cosines, 6 signs, 20 arc tangents.
+    /// Straight-line code: 96 additions, 172 multiplications, 5 divisions, 10 square roots, 0 sines and cosines, 2 signs, 20 arc tangents.
     #[inline]
     fn closed_form_ik<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -6520,8 +6520,9 @@ impl ::dh_model::ClosedFormIk<6> for Puma560 {
             let k13: Value<Real, F> = Value::constant(12.39348022276573);
             let k14: Value<Real, F> = Value::constant(0.5826485607275224);
             let k15: Value<Real, F> = Value::constant(0.4318);
-            let k16: Value<Real, F> = Value::constant(823.7990373895357);
-            let k17: Value<Real, F> = Value::constant(28.70189954322772);
+            let k16: Value<Real, F> = Value::constant(28.70189954322772);
+            let k17: Value<Real, F> = Value::constant(0.000000000000000000000000000001);
+            let k18: Value<Real, F> = Value::constant(823.7990373895357);
             let x1 = pose34 - k0;
             let x2 = pose24 * pose24;
             let x3 = pose14 * pose14;
@@ -6595,76 +6596,77 @@ impl ::dh_model::ClosedFormIk<6> for Puma560 {
             let x67 = x17 * x65 + x18 * x66;
             let x68 = x18 * x65 - x17 * x66;
             let x69 = x29 * x67 - pose33 * x68;
-            let x70 = x36 + k16 * (x69 * x69);
-            let x71 = k17 * x69 - k7 + x70.sign();
-            let x72 = x41 * x62;
-            let x73 = x44 * x62;
-            let x74 = x19 * x72 - x20 * x73;
-            let x75 = x20 * x72 + x19 * x73;
-            let x76 = x29 * x74 + pose33 * x75;
-            let x77 = x36 + k16 * (x76 * x76);
-            let x78 = k17 * x76 - k7 + x77.sign();
-            let x79 = x45 * x63;
-            let x80 = x46 * x63;
-            let x81 = x17 * x79 + x18 * x80;
-            let x82 = x18 * x79 - x17 * x80;
-            let x83 = x47 * x81 - pose33 * x82;
-            let x84 = x54 + k16 * (x83 * x83);
-            let x85 = k17 * x83 + k7 - x84.sign();
-            let x86 = x55 * x64;
-            let x87 = x56 * x64;
-            let x88 = x19 * x86 - x20 * x87;
-            let x89 = x20 * x86 + x19 * x87;
-            let x90 = x47 * x88 + pose33 * x89;
-            let x91 = x54 + k16 * (x90 * x90);
-            let x92 = k17 * x90 + k7 - x91.sign();
-            let [x93, x94, x95, x96] = ::dh_model::__private::sqrt([x70, x77, x84, x91]);
+            let x70 = k16 * x69 - k17;
+            let x71 = x41 * x62;
+            let x72 = x44 * x62;
+            let x73 = x19 * x71 - x20 * x72;
+            let x74 = x20 * x71 + x19 * x72;
+            let x75 = x29 * x73 + pose33 * x74;
+            let x76 = k16 * x75 - k17;
+            let x77 = x45 * x63;
+            let x78 = x46 * x63;
+            let x79 = x17 * x77 + x18 * x78;
+            let x80 = x18 * x77 - x17 * x78;
+            let x81 = x47 * x79 - pose33 * x80;
+            let x82 = k16 * x81 + k17;
+            let x83 = x55 * x64;
+            let x84 = x56 * x64;
+            let x85 = x19 * x83 - x20 * x84;
+            let x86 = x20 * x83 + x19 * x84;
+            let x87 = x47 * x85 + pose33 * x86;
+            let x88 = k16 * x87 + k17;
+            let [x89, x90, x91, x92] = ::dh_model::__private::sqrt([
+                x36 + k18 * (x69 * x69),
+                x36 + k18 * (x75 * x75),
+                x54 + k18 * (x81 * x81),
+                x54 + k18 * (x87 * x87),
+            ]);
             let [atan1, atan2, atan3, atan4, atan5, atan6, atan7, atan8, atan9, atan10,
             atan11, atan12, atan13, atan14, atan15, atan16, atan17, atan18, atan19,
             atan20] = ::dh_model::__private::atan2(
                 [
                     x14.value(),
-                    (k17 * x18).value(),
+                    (k16 * x18).value(),
                     -x28,
-                    (-k17 * x20).value(),
+                    (-k16 * x20).value(),
                     -x44,
                     x16.value(),
                     x46,
                     x56,
                     x31,
-                    x33 * x71 - k17 * (x30 * (x32 * x67 - pose31 * x68)),
+                    x33 * x70 - k16 * (x30 * (x32 * x67 - pose31 * x68)),
                     x31,
-                    x33 * x78 - k17 * (x30 * (x32 * x74 + pose31 * x75)),
+                    x33 * x76 - k16 * (x30 * (x32 * x73 + pose31 * x74)),
                     x49,
-                    k17 * (x48 * (x50 * x81 - pose31 * x82)) - x51 * x85,
+                    k16 * (x48 * (x50 * x79 - pose31 * x80)) - x51 * x82,
                     x49,
-                    k17 * (x48 * (x50 * x88 + pose31 * x89)) - x51 * x92,
-                    -x93,
-                    -x94,
-                    -x95,
-                    -x96,
+                    k16 * (x48 * (x50 * x85 + pose31 * x86)) - x51 * x88,
+                    -x89,
+                    -x90,
+                    -x91,
+                    -x92,
                 ],
                 [
                     (-x13).value(),
-                    (k17 * x17).value(),
+                    (k16 * x17).value(),
                     x25,
-                    (k17 * x19).value(),
+                    (k16 * x19).value(),
                     x41,
                     (-x15).value(),
                     -x45,
                     -x55,
-                    -x71,
-                    x35 * x71 - k17 * (x30 * (x34 * x67 - pose32 * x68)),
-                    -x78,
-                    x35 * x78 - k17 * (x30 * (x34 * x74 + pose32 * x75)),
-                    x85,
-                    k17 * (x48 * (x52 * x81 - pose32 * x82)) - x53 * x85,
-                    x92,
-                    k17 * (x48 * (x52 * x88 + pose32 * x89)) - x53 * x92,
-                    (k17 * (pose33 * x67 + x29 * x68)).value(),
-                    (k17 * (pose33 * x74 - x29 * x75)).value(),
-                    (-k17 * (pose33 * x81 + x47 * x82)).value(),
-                    (-k17 * (pose33 * x88 - x47 * x89)).value(),
+                    -x70,
+                    x35 * x70 - k16 * (x30 * (x34 * x67 - pose32 * x68)),
+                    -x76,
+                    x35 * x76 - k16 * (x30 * (x34 * x73 + pose32 * x74)),
+                    x82,
+                    k16 * (x48 * (x52 * x79 - pose32 * x80)) - x53 * x82,
+                    x88,
+                    k16 * (x48 * (x52 * x85 + pose32 * x86)) - x53 * x88,
+                    (k16 * (pose33 * x67 + x29 * x68)).value(),
+                    (k16 * (pose33 * x73 - x29 * x74)).value(),
+                    (-k16 * (pose33 * x79 + x47 * x80)).value(),
+                    (-k16 * (pose33 * x85 - x47 * x86)).value(),
                 ],
             );
             ::dh_model::IkBranches::from_candidates(
@@ -6755,7 +6757,7 @@ impl ::dh_model::ClosedFormIk<6> for Puma560 {
             || body::<Real, true>(pose),
         )
     }
-    /// Straight-line code: 36 additions, 64 multiplications, 2 divisions, 4 square roots, 0 sines and cosines, 3 signs, 6 arc tangents.
+    /// Straight-line code: 35 additions, 64 multiplications, 2 divisions, 4 square roots, 0 sines and cosines, 2 signs, 6 arc tangents.
     #[inline]
     fn closed_form_ik_branch<
         Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
@@ -6813,6 +6815,7 @@ impl ::dh_model::ClosedFormIk<6> for Puma560 {
             let k13: Value<Real, F> = Value::constant(0.43179999999999996);
             let k14: Value<Real, F> = Value::constant(0.020299999999999985);
             let k15: Value<Real, F> = Value::constant(0.4318);
+            let k16: Value<Real, F> = Value::constant(0.000000000000000000000000000001);
             let x1 = pose34 - k0;
             let x2 = pose24 * pose24;
             let x3 = pose14 * pose14;
@@ -6843,24 +6846,23 @@ impl ::dh_model::ClosedFormIk<6> for Puma560 {
             let x26 = x14 * x24 - x15 * x25;
             let x27 = x15 * x24 + x14 * x25;
             let x28 = x20 * x26 + pose33 * x27;
-            let x29 = x21 * x21 + x28 * x28;
-            let x30 = beta1 * (x28 - k5 + x29.sign());
+            let x29 = beta1 * (x28 - k16);
             let [atan1, atan2, atan3, atan4, atan5, atan6] = ::dh_model::__private::atan2(
                 [
                     x11.value(),
                     -x15,
                     -x19,
                     (-x22).value(),
-                    (pose21 * x10 + pose11 * x11) * x30
+                    (pose21 * x10 + pose11 * x11) * x29
                         - x22 * ((pose11 * x10 - pose21 * x11) * x26 + pose31 * x27),
-                    (-beta1 * x29.sqrt()).value(),
+                    (-beta1 * (x21 * x21 + x28 * x28).sqrt()).value(),
                 ],
                 [
                     (-x10).value(),
                     x14,
                     x18,
-                    (-x30).value(),
-                    (pose22 * x10 + pose12 * x11) * x30
+                    (-x29).value(),
+                    (pose22 * x10 + pose12 * x11) * x29
                         - x22 * ((pose12 * x10 - pose22 * x11) * x26 + pose32 * x27),
                     pose33 * x26 - x20 * x27,
                 ],

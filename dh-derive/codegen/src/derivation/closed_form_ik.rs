@@ -345,23 +345,20 @@ fn turn_of_pair(g: &mut Graph, h: [f64; 3], (x, y): (Id, Id)) -> (Turn, Id) {
     (turn, angle)
 }
 
-/// `(x, y)`, or `(1, 0)` where both are exactly zero (the angle 0, where any angle would do):
-/// for a joint that a singularity leaves unfixed, and whose angle a later joint is read
-/// against. `x` is otherwise unchanged, bit for bit.
+/// `(x + 10⁻³⁰, y)`: the pair of a joint that a singularity leaves unfixed, and whose angle a
+/// later joint is read against, leaning toward the angle 0. Exactly at the singularity (both
+/// exactly zero) that angle is 0 where `atan2(0, 0)` left the turn NaN; anywhere else the lean
+/// is far below the pair's rounding, which is above 10⁻³⁰ wherever the pair is not all
+/// rounding (on a spherical wrist it is `γ` long or `γ²`, `γ = |sin q₅|`): it turns the joint by
+/// `10⁻³⁰ / |pair|`, which the joint read against it takes up but for about `10⁻³⁰ / γ` of the
+/// pose. A number rather than a test for zero: no comparison waits on the joint's path (the
+/// test was a sign and two additions there on the Puma).
 fn defined_at_zero(g: &mut Graph, (x, y): (Id, Id)) -> (Id, Id) {
-    let (xx, yy) = (g.mul(x, x), g.mul(y, y));
-    let r2 = g.add(xx, yy);
-    defined_where_zero(g, (x, y), r2)
+    (add_const(g, x, ZERO_LEAN), y)
 }
 
-/// [`defined_at_zero`] with `r2`, a number not below zero that is exactly zero where `x` and
-/// `y` are (and that may be ready before them).
-fn defined_where_zero(g: &mut Graph, (x, y): (Id, Id), r2: Id) -> (Id, Id) {
-    let some = g.sign(r2);
-    let one = g.constant(1.0);
-    let none = g.sub(one, some);
-    (g.add(x, none), y)
-}
+/// [`defined_at_zero`]'s lean.
+const ZERO_LEAN: f64 = 1e-30;
 
 /// `(x, y)`, the cosine and sine of the angle about `h` taking `u` to `v`, both times the same
 /// positive number (the lengths of `u` and `v` across `h`): that angle is `atan2(y, x)`.
@@ -696,9 +693,7 @@ fn wrist(g: &mut Graph, h: [[f64; 3]; 3], v6: V3, turned: [V3; 2], betas: &[Id])
     let d4 = g.v3(cross45);
     let common4 = perpendicular_axes.then(|| {
         let pair = rotation_pair(g, h4, d4, v6);
-        // γ² = |h4 × v6|² is zero exactly where v6's part across h4 is, and it is ready as
-        // soon as the pair is: the test costs joint 4 and joint 6 one addition of latency.
-        defined_where_zero(g, pair, gamma2)
+        defined_at_zero(g, pair)
     });
     let h5v = g.v3(h5);
     let mut out = Vec::new();
