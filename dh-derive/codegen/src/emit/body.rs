@@ -333,8 +333,9 @@ fn bind_node(
 /// The sines and cosines of every angle: one batched `sin_cos` call for several angles or for
 /// one angle's sine and cosine together, else `Value`'s `sin` or `cos` for the one sine or
 /// cosine, which for `f64` is the same kernel without the other's choice and sign
-/// (docs/performance.md, "One angle's sine and cosine" and "A lone sine or cosine"). Each is bound as `s12`/`c12` after the joints its angle sums, or
-/// numbered where the angle is not a joint sum.
+/// (docs/performance.md, "One angle's sine and cosine" and "A lone sine or cosine"). Each is
+/// bound as `s12`/`c12` after the joints its angle sums, or numbered where the angle is not a
+/// joint sum.
 fn trig_statement(
     em: &mut Emitter,
     names: &mut Names,
@@ -414,7 +415,8 @@ fn batched_arc_tangents(graph: &Graph, nodes: &[Id]) -> (Vec<Id>, Vec<Id>) {
     (arcs, turned)
 }
 
-/// `let [atan1, …] = ::dh_model::__private::atan2([y, …], [x, …]);`, each bound under its name.
+/// `let [atan1, …] = ::dh_model::__private::atan2([y, …], [x, …]);`, each bound under its
+/// name.
 fn atan2_statement(em: &mut Emitter, names: &mut Names, arcs: &[Id]) -> TokenStream {
     let mut count = 0;
     em.batched_call(arcs, "atan2", |_| {
