@@ -367,17 +367,21 @@ fn rotation_pair(g: &mut Graph, h: [f64; 3], u: V3, v: V3) -> (Id, Id) {
     // The parts across `h` first: where `u` and `v` lie close to `h` (a wrist near its
     // singularity) they are small, and `u·v − (h·u)(h·v)` or `h·(u × v)` of the whole vectors
     // would cancel to the rounding of 1, missing the pose by ε / sin²q₅ (0.25 at q₅ = 1e-8),
-    // while each part keeps its own digits. Along a coordinate axis the parts are components.
-    let mut across = |x: V3| {
-        let along = g.dot(hv, x);
-        let part = g.vscale(along, hv);
-        g.vsub(x, part)
-    };
-    let (u, v) = (across(u), across(v));
+    // while each part keeps its own digits.
+    let (u, v) = (part_across(g, h, u), part_across(g, h, v));
     let x = g.dot(u, v);
     let uxv = g.cross(u, v);
     let y = g.dot(hv, uxv);
     (x, y)
+}
+
+/// The part of `x` across the unit axis `h`, `x − h (h·x)`. Along a coordinate axis it is
+/// two of `x`'s components.
+fn part_across(g: &mut Graph, h: [f64; 3], x: V3) -> V3 {
+    let hv = g.v3(h);
+    let along = g.dot(hv, x);
+    let part = g.vscale(along, hv);
+    g.vsub(x, part)
 }
 
 /// `√(a² + b² − c²)` (NaN where `c² > a² + b²`), the square root in the two solutions of
@@ -960,17 +964,13 @@ impl Lean {
         let (along, turned) = (g.v3(self.along), g.v3(self.turned));
         let (x, y) = (g.dot(along, from_2), g.dot(turned, from_2));
         // D², the wrist centre's distance across the axes.
-        let h2 = g.v3(self.h2);
-        let height = g.dot(h2, from_2);
-        let up = g.vscale(height, h2);
-        let across = g.vsub(from_2, up);
+        let across = part_across(g, self.h2, from_2);
         let d2 = length2(g, across);
         // Turned on by β.
         let c = add_const(g, d2, self.shift);
         let s = g.scale(-self.slope, d2);
         let s = add_const(g, s, self.top);
-        let (cx, sy, cy, sx) = (g.mul(c, x), g.mul(s, y), g.mul(c, y), g.mul(s, x));
-        (g.sub(cx, sy), g.add(cy, sx))
+        complex_times(g, (c, s), (x, y))
     }
 }
 

@@ -237,6 +237,17 @@ fn branches(spec: &RobotSpec, target: &[f64]) -> (Option<Structure>, Vec<TwoWays
     (structure, kept)
 }
 
+/// Every branch in `pairs`, as the graph of all branches gives it and as its own graph does,
+/// reaches `pose` to 1e-12 (every entry of the 4 × 4 pose).
+fn every_way_reaches(numeric: &NumericModel, pairs: &[TwoWays], pose: &Matrix4<f64>, what: &str) {
+    for (every, alone) in pairs {
+        for q in [every, alone] {
+            let err = (numeric.forward_kinematics(q) - pose).abs().max();
+            assert!(err <= 1e-12, "{what}: {q:?} misses by {err:e}");
+        }
+    }
+}
+
 /// The largest difference of two angles, each up to a whole turn.
 fn angle_gap(a: &[f64], b: &[f64]) -> f64 {
     a.iter()
@@ -551,12 +562,7 @@ fn wrists_at_and_near_their_singularity_reach_the_pose() {
             if common && structure == Structure::SphericalWrist && what.starts_with('q') {
                 assert_eq!(pairs.len(), 8, "{name}, {what}");
             }
-            for (every, alone) in &pairs {
-                for q in [every, alone] {
-                    let err = (numeric.forward_kinematics(q) - pose).abs().max();
-                    assert!(err <= 1e-12, "{name}, {what}: {q:?} misses by {err:e}");
-                }
-            }
+            every_way_reaches(&numeric, &pairs, &pose, &format!("{name}, {what}"));
         }
     }
 }
@@ -774,12 +780,7 @@ fn a_three_parallel_wrist_at_its_singularity_keeps_its_branches() {
         let q = [next(), next(), next(), next(), near[k % near.len()], next()];
         let pose = numeric.forward_kinematics(&q);
         let (_, pairs) = branches(&ur5, pose.as_slice());
-        for (b, alone) in &pairs {
-            for joints in [b, alone] {
-                let err = (numeric.forward_kinematics(joints) - pose).abs().max();
-                assert!(err <= 1e-12, "q = {q:?}: {joints:?} misses by {err:e}");
-            }
-        }
+        every_way_reaches(&numeric, &pairs, &pose, &format!("q = {q:?}"));
         let own = pairs
             .iter()
             .any(|(b, _)| angle_gap(&b[..1], &q[..1]) < 1e-9);
