@@ -162,3 +162,43 @@ fn the_ur5s_closed_form_reaches_pinocchios_poses() {
     closed_form_at_pinocchio_poses(&Ur5);
     closed_form_at_pinocchio_poses(&Ur5Standard);
 }
+
+/// The UR5's upright home pose `[0, −π/2, 0, −π/2, 0, 0]` (its wrist at its singularity, its
+/// elbow stretched with the wrist's offset in line, its wrist centre where its two shoulders
+/// meet), and targets with the elbow stretched or folded and the wrist at or near its
+/// singularity, through the compiled closed form: each gets a branch of its own shoulder
+/// (to 10⁻⁶, which is all the meeting shoulders fix), every branch reaching the pose to 1e-12.
+/// The home pose got no branch before the closed form leaned at the end of the reach.
+fn closed_form_at_the_ends_of_the_reach<R: dh_model::ClosedFormIk<6>>(robot: &R) {
+    use std::f64::consts::PI;
+    let mut targets = vec![[0.0, -PI / 2.0, 0.0, -PI / 2.0, 0.0, 0.0]];
+    for k in 0..240u64 {
+        let r = |i: u64| {
+            let x = ((k * 6 + i).wrapping_mul(0x9e37_79b9_7f4a_7c15) >> 11) as f64;
+            (x / (1u64 << 53) as f64) * 6.0 - 3.0
+        };
+        let q3 = if k % 2 == 0 { 0.0 } else { PI };
+        let q5 = [0.0, 1e-12, 1e-8, 1e-5, PI][(k / 2 % 5) as usize];
+        targets.push([r(0), r(1), q3, r(3), q5, r(5)]);
+    }
+    for q in &targets {
+        let q = SVector::<f64, 6>::from_column_slice(q);
+        let pose = robot.forward_kinematics(&q);
+        let branches = robot.closed_form_ik(&pose);
+        for (b, solution) in branches.iter() {
+            let err = (robot.forward_kinematics(solution) - pose).abs().max();
+            assert!(err <= 1e-12, "q = {q}: branch {b} off by {err:e}");
+        }
+        let own = branches
+            .as_slice()
+            .iter()
+            .any(|b| angle_gap(&b.as_slice()[..1], &q.as_slice()[..1]) < 1e-6);
+        assert!(own, "q = {q}: no branch of its shoulder: {branches:?}");
+    }
+}
+
+#[test]
+fn the_ur5s_closed_form_reaches_its_home_pose_and_its_stretched_singular_poses() {
+    closed_form_at_the_ends_of_the_reach(&Ur5);
+    closed_form_at_the_ends_of_the_reach(&Ur5Standard);
+}

@@ -820,7 +820,7 @@ fn three_parallel(g: &mut Graph, zero: &Zero, w: [f64; 3], choice: &Choice) -> D
         // The wrist centre, R1ᵀ(p_w − p1) + p1, and from joint 2.
         let centre = g.vadd(back, p1);
         let from_2 = g.vsub(centre, p2);
-        let toward = lean.pair(g, from_2);
+        let toward = lean.toward(g, from_2);
         let h2v = g.v3(h2);
         let h2_moved = t1.apply(g, h2v);
         // (R5 h6)·h2 = (R_g h6)·(R1 h2): a linear equation in joint 5's cosine and sine.
@@ -854,11 +854,12 @@ fn three_parallel(g: &mut Graph, zero: &Zero, w: [f64; 3], choice: &Choice) -> D
             let h6v = g.v3(h6);
             let h6_turned = t5.apply(g, h6v);
             let h6_back = t1.apply_inverse(g, h6_moved);
-            let (x, y) = rotation_pair(g, h2, h6_turned, h6_back);
+            let pair = rotation_pair(g, h2, h6_turned, h6_back);
             // At the singularity only the sum of this turn and joint 6 is fixed, and the pair
-            // is all rounding: the pair leans toward a turn that leaves joints 2 and 3 a point
-            // they reach ([`Lean`]).
-            let (x, y) = (g.add(x, toward.0), g.add(y, toward.1));
+            // is all rounding; near it, its rounding can leave joints 2 and 3 just out of
+            // reach: the pair leans toward a turn that leaves them a point they reach
+            // ([`Lean`]).
+            let (x, y) = lean.apply(g, &toward, root, pair);
             let (t234, _) = turn_of_pair(g, h2, (x, y));
             // R6 e = R5ᵀ R234ᵀ R1ᵀ R_g e for the direction e of h5 × h6, across h6.
             let [e6, _] = across_last(h5, h6);
@@ -896,34 +897,58 @@ fn three_parallel(g: &mut Graph, zero: &Zero, w: [f64; 3], choice: &Choice) -> D
     finish(g, branches)
 }
 
-/// Where the three-parallel arm's turn of joints 2 to 4 leans at its wrist's singularity
-/// ([`three_parallel`]).
+/// Where the three-parallel arm's turn of joints 2 to 4 leans at and near its wrist's
+/// singularity ([`three_parallel`]).
 ///
 /// There (axis 6 in line with axes 2 to 4, `q₅ = 0` or `π`) only the sum of that turn and
 /// joint 6 is fixed, and the pair the turn is read from is all rounding. Every turn then makes
 /// the rotation, with joint 6 read against it, but not every one leaves joints 2 and 3 a point
 /// they reach: reachable targets lost branches, many all of them (of 3 000 random UR5 targets
 /// with `q₅` at or within 10⁻¹⁴ of 0 or π, 36 got none and 82 lost their own shoulder's).
+/// Near it the pair fixes the turn to about `ε / |sin q₅|`, and joint 6 takes up the rest of
+/// the rotation; but where the target's own turn is one of the last that reach (the elbow
+/// stretched or folded), that rounding can leave the point just out of reach.
 ///
 /// So the pair leans toward a turn that leaves them a point well inside their reach. That
 /// point is the wrist centre less the offset `w − p4` (from axis 4 to the wrist centre)
 /// turned; across the axes it is `ρ² = D² + ℓ² − 2 D ℓ cos β` from joint 2, with `D` the
 /// wrist centre's distance, `ℓ` the offset's and `β` the angle between them. The lean's `β`
-/// has `(cos β, sin β) ∝ (D² + ℓ² − m², ℓ (D_max² − D²) / D_max)`, `m² = (r_min² + r_max²) / 2`
-/// from the elbow's least and greatest reach and `D_max = r_max + ℓ`: the offset turned away
-/// from the wrist centre where it is near joint 2, across it at middle distances (where `ρ` is
-/// near `m`), and toward it as the wrist centre nears the end of the reach, where only that
-/// reaches. No root is taken.
+/// has `(cos β, ±sin β) ∝ (D² + ℓ² − m², ℓ (D_max² − D²) / D_max)`, `m² = (r_min² + r_max²) /
+/// 2` from the elbow's least and greatest reach and `D_max = r_max + ℓ`: the offset turned
+/// away from the wrist centre where it is near joint 2, across it at middle distances (where
+/// `ρ` is near `m`), and toward it as the wrist centre nears the end of the reach, where only
+/// that reaches. Its sign is the pair's side of `β = 0` (`ρ` depends on `cos β` alone, so both
+/// sides reach alike), so that leaning moves a turn at either end of what reaches inward,
+/// never across `β = 0` or `π`. No root is taken. It leans three ways at once:
 ///
-/// The lean is [`SINGULAR_LEAN`] per metre of `D` (within a factor of ten), relative to the
-/// pair, whose two factors are `|sin q₅|` long: it turns the turn by about
-/// `SINGULAR_LEAN / sin² q₅`, which joint 6 takes up but for `SINGULAR_LEAN / |sin q₅|` of
-/// the pose (10⁻¹⁴ at `|sin q₅|` = 10⁻¹⁴, less farther out); closer in, where it decides,
-/// the pose is off by at most its angle times `|sin q₅|`. Measured: every branch of those
-/// targets reaches the pose to 2·10⁻¹⁴, and none loses its own shoulder.
+/// - **Weakly**, [`SINGULAR_LEAN`] per metre of `D` (within a factor of ten) relative to the
+///   pair, whose two factors are `|sin q₅|` long: that turns the turn by about
+///   `SINGULAR_LEAN / sin² q₅`, which joint 6 takes up but for `SINGULAR_LEAN / |sin q₅|` of
+///   the pose; closer in, where it decides, the pose is off by at most its angle times
+///   `|sin q₅|`. It decides the turn at the singularity.
+/// - **A pull** of [`PULL`] times the pair's rounding, where `|sin q₅| <` [`PULL_BELOW`]: a
+///   lean of `PULL ε |sin q₅|` turns the turn by `PULL ε / |sin q₅|` at most, which leaves
+///   the pose `PULL ε` off (about `7·10⁻¹⁴`), and outweighs the rounding where the target's turn
+///   is the last that reaches. Farther out that rounding misses no reach, and the pull stops.
+/// - **Strongly**, [`EDGE_LEAN`] times the weak lean, at the end of the reach (`D²` within
+///   [`EDGE_BAND`] of `D_max²`: the elbow stretched and the offset in line with it, as in the
+///   UR's upright home pose). Only `β = 0` reaches there, to about 10⁻⁶, and rounding leaves
+///   the turn farther off than that for `|sin q₅|` below about 10⁻¹⁰: every such target at
+///   the singularity got no branch. The strong lean is taken where the pair points within a
+///   right angle of the lean (or is under 10⁻²⁶ long, `|sin q₅| < 10⁻¹³`): it takes the turn
+///   to the lean's, within `3·10⁻³` of the target's own there, so joint 6 takes up nearly all
+///   of it. A pair pointing away is the other wrist's branch (`−q₅`, the turn a half turn off),
+///   which does not reach there; it gets no branch, where the strong lean would have made it
+///   one `2 |sin q₅|` off the pose.
+///
+/// Measured on 17 400 UR5 targets at the ends of the reach with `q₅` from 0 to 10⁻² and π
+/// (stretched, folded, in line to within `5·10⁻³`): with the weak lean alone 6 639 got no
+/// branch; now none does, and every branch reaches the pose to `5·10⁻¹³` (the pull's share
+/// about `7·10⁻¹⁴`, the strong lean's the rest, largest where the offset is `3·10⁻³` out of
+/// line and `|sin q₅| ≈ 3·10⁻¹⁰`).
 struct Lean {
     /// The offset across the axes, `ℓ_⊥`, and it turned by a right angle, `h2 × ℓ_⊥`, both
-    /// scaled by the lean.
+    /// scaled by the weak lean.
     along: [f64; 3],
     turned: [f64; 3],
     h2: [f64; 3],
@@ -931,6 +956,25 @@ struct Lean {
     shift: f64,
     slope: f64,
     top: f64,
+    /// `D_max² (1 − EDGE_BAND)`: where the end of the reach starts.
+    edge: f64,
+    /// The weak lean's length at the end of the reach, 10⁻²⁶ of it: how far a pair may point
+    /// away from the lean there and still take the strong one (a pair that short is
+    /// `|sin q₅| < 10⁻¹³`).
+    margin: f64,
+    /// The pull per unit of `|sin q₅|`, relative to the weak lean.
+    pull: f64,
+}
+
+/// The lean of one wrist centre, before the pair's side is known.
+struct Toward {
+    /// The turn `β = 0`, `ℓ D (cos, sin)` (times the weak lean's scale).
+    zero: (Id, Id),
+    /// It times `cos β`, and times `sin β` turned by a right angle.
+    along: (Id, Id),
+    across: (Id, Id),
+    /// `EDGE_LEAN / 2` at the end of the reach, 0 before it.
+    strong: Id,
 }
 
 impl Lean {
@@ -944,9 +988,9 @@ impl Lean {
         let (l2, m2) = (dot(offset, offset), dot(upper, upper) + dot(lower, lower));
         let l = l2.sqrt();
         let farthest = norm(upper) + norm(lower) + l;
-        // The pair below is about ℓ D (D² + ℓ² + m²) long. ℓ is not zero: a wrist centre on
-        // axis 4 would make axes 4, 5 and 6 meet, and the arm a spherical wrist, which
-        // `structure` takes first.
+        // The lean is about ℓ D (D² + ℓ² + m²) long before it is scaled. ℓ is not zero: a
+        // wrist centre on axis 4 would make axes 4, 5 and 6 meet, and the arm a spherical
+        // wrist, which `structure` takes first.
         let k = SINGULAR_LEAN / (l * (l2 + m2));
         Lean {
             along: scale(k, offset),
@@ -955,28 +999,108 @@ impl Lean {
             shift: l2 - m2,
             slope: l / farthest,
             top: l * farthest,
+            edge: farthest * farthest * (1.0 - EDGE_BAND),
+            margin: 1e-26 * k * l * farthest * (farthest * farthest + l2 - m2),
+            pull: PULL * f64::EPSILON / SINGULAR_LEAN,
         }
     }
 
-    /// The lean's pair for the wrist centre `from_2` from joint 2.
-    fn pair(&self, g: &mut Graph, from_2: V3) -> (Id, Id) {
+    /// The lean for the wrist centre `from_2` from joint 2.
+    fn toward(&self, g: &mut Graph, from_2: V3) -> Toward {
         // The turn that takes the offset to the wrist centre, ℓ D (cos, sin), times k.
         let (along, turned) = (g.v3(self.along), g.v3(self.turned));
         let (x, y) = (g.dot(along, from_2), g.dot(turned, from_2));
         // D², the wrist centre's distance across the axes.
         let across = part_across(g, self.h2, from_2);
         let d2 = length2(g, across);
-        // Turned on by β.
+        // The lean's cos β and sin β, times a positive number.
         let c = add_const(g, d2, self.shift);
         let s = g.scale(-self.slope, d2);
         let s = add_const(g, s, self.top);
-        complex_times(g, (c, s), (x, y))
+        let (cx, cy) = (g.mul(c, x), g.mul(c, y));
+        let (sx, sy) = (g.mul(s, x), g.mul(s, y));
+        // ¼ EDGE_LEAN (1 + sign(D² − edge)).
+        let beyond = add_const(g, d2, -self.edge);
+        let beyond = g.sign(beyond);
+        let quarter = 0.25 * EDGE_LEAN;
+        let strong = g.scale(quarter, beyond);
+        let strong = add_const(g, strong, quarter);
+        Toward {
+            zero: (x, y),
+            along: (cx, cy),
+            across: (g.neg(sy), sx),
+            strong,
+        }
+    }
+
+    /// The pair `(x, y)` leaned, with `root` = `|sin q₅|` (or a multiple).
+    fn apply(&self, g: &mut Graph, toward: &Toward, root: Id, (x, y): (Id, Id)) -> (Id, Id) {
+        // The lean on the pair's side of β = 0.
+        let (zx, zy) = toward.zero;
+        let side = {
+            let (a, b) = (g.mul(zx, y), g.mul(zy, x));
+            let d = g.sub(a, b);
+            g.sign(d)
+        };
+        let (lx, ly) = {
+            let (ax, ay) = toward.along;
+            let (bx, by) = toward.across;
+            let (bx, by) = (g.mul(side, bx), g.mul(side, by));
+            (g.add(ax, bx), g.add(ay, by))
+        };
+        // Whether the pair points within a right angle of the lean, or nearly: of its part
+        // along β = 0, which is nearly all of it where this counts (the end of the reach,
+        // where sin β ≈ 0), so that this need not wait for the side.
+        let within = {
+            let (ax, ay) = toward.along;
+            let (a, b) = (g.mul(x, ax), g.mul(y, ay));
+            let d = g.add(a, b);
+            let d = add_const(g, d, self.margin);
+            g.sign(d)
+        };
+        // The pull, ½ PULL ε / SINGULAR_LEAN |sin q₅| (1 + sign(PULL_BELOW² − sin² q₅)).
+        let pulled = {
+            let r2 = g.mul(root, root);
+            let r2 = g.neg(r2);
+            let below = add_const(g, r2, PULL_BELOW * PULL_BELOW);
+            let below = g.sign(below);
+            let k = g.scale(0.5 * self.pull, root);
+            let kb = g.mul(k, below);
+            g.add(k, kb)
+        };
+        // 1 + pull + EDGE_LEAN ¼ (1 + beyond) (1 + within).
+        let weight = {
+            let base = add_const(g, pulled, 1.0);
+            let base = g.add(base, toward.strong);
+            let strong = g.mul(toward.strong, within);
+            g.add(strong, base)
+        };
+        let (dx, dy) = (g.mul(weight, lx), g.mul(weight, ly));
+        (g.add(x, dx), g.add(y, dy))
     }
 }
 
-/// How far the three-parallel arm's turn of joints 2 to 4 leans ([`Lean`]), relative to the
-/// pair it is read from.
+/// How far the three-parallel arm's turn of joints 2 to 4 leans weakly ([`Lean`]), relative
+/// to the pair it is read from.
 const SINGULAR_LEAN: f64 = 1e-28;
+
+/// How much stronger the lean is at the end of the reach, where it points the pair where it
+/// already points ([`Lean`]): 10⁻¹⁹ per metre, 10⁶ times the pair's rounding at
+/// `|sin q₅| = 10⁻¹⁰`.
+const EDGE_LEAN: f64 = 1e9;
+
+/// How far the lean pulls the turn near the singularity, in the pair's rounding
+/// (`ε / |sin q₅|`) at most ([`Lean`]).
+const PULL: f64 = 300.0;
+
+/// Where the pull stops ([`Lean`]): from `|sin q₅| = 10⁻²` on, the pair's rounding turns the
+/// turn by `2·10⁻¹⁴` at most, which leaves no target just out of reach.
+const PULL_BELOW: f64 = 1e-2;
+
+/// The share of `D_max²` within which the arm is at the end of its reach ([`Lean`]): there
+/// the turns that reach are within `3·10⁻³` of `β = 0`, and the strong lean, which takes the
+/// turn there, leaves the pose `3·10⁻³ √(10⁻¹⁹)`, 10⁻¹², off at most.
+const EDGE_BAND: f64 = 1e-6;
 
 /// `(a + i b)(c + i d)` for angles as cosine and sine.
 fn complex_times(g: &mut Graph, (a, b): (Id, Id), (c, d): (Id, Id)) -> (Id, Id) {

@@ -791,3 +791,49 @@ fn a_three_parallel_wrist_at_its_singularity_keeps_its_branches() {
         );
     }
 }
+
+/// A three-parallel arm at the ends of its reach, at and near its wrist's singularity: the
+/// elbow stretched or folded (`q₃` = 0 or π), or stretched with the offset in line with it, as
+/// in the UR's upright home pose `[0, −π/2, 0, −π/2, 0, 0]` (which is also where its two
+/// shoulders meet), with `q₅` from 0 to 10⁻² and π. There the target's own turn of joints 2
+/// to 4 is one of the last that reach, and the pair's rounding (`ε / |sin q₅|`) left the
+/// point just out of reach: with the weak lean alone, 152 of these 961 targets got no
+/// branch (the home pose among them) and 25 more lost their own shoulder's. Every one must keep its own shoulder's branches (to
+/// 10⁻⁶: where the shoulders meet they are fixed only to about √ε), every branch reaching
+/// the pose to 1e-12.
+#[test]
+fn a_three_parallel_arm_at_the_ends_of_its_reach_keeps_its_branches() {
+    let ur5 = six_joints("standard", UR5, [0.0; 3]);
+    let numeric = NumericModel::new(&ur5).unwrap();
+    let mut next = angles(2026);
+    let mut targets = vec![[0.0, -PI / 2.0, 0.0, -PI / 2.0, 0.0, 0.0]];
+    for q3 in [0.0, PI] {
+        for q5 in [0.0, 1e-15, 1e-12, 1e-8, 1e-5, 1e-3, PI - 1e-8] {
+            for _ in 0..40 {
+                targets.push([next(), next(), q3, next(), q5, next()]);
+            }
+        }
+    }
+    // In line: D² within 10⁻⁶ of its greatest (the offset turned by up to 3·10⁻³).
+    for off in [0.0, 1e-6, 1e-4, -3e-3] {
+        for q5 in [0.0, 1e-13, 3e-10, 1e-7, 1e-4] {
+            for k in 0..20 {
+                let q2 = if k == 0 { -PI / 2.0 } else { next() };
+                targets.push([next(), q2, 0.0, -PI / 2.0 + off, q5, next()]);
+            }
+        }
+    }
+    for q in &targets {
+        let pose = numeric.forward_kinematics(q);
+        let (_, pairs) = branches(&ur5, pose.as_slice());
+        every_way_reaches(&numeric, &pairs, &pose, &format!("q = {q:?}"));
+        let own = pairs
+            .iter()
+            .any(|(b, _)| angle_gap(&b[..1], &q[..1]) < 1e-6);
+        assert!(
+            own,
+            "q = {q:?}: {} branches, none of its shoulder",
+            pairs.len()
+        );
+    }
+}
