@@ -60,7 +60,7 @@ impl Tape {
         // Constants and inputs first, so that one array prefix holds everything not computed.
         for &id in &reachable {
             match graph.node(id) {
-                Node::Const(c) => {
+                Node::Const(c) | Node::Rounding(c, _) => {
                     slot[id.0 as usize] = initial.len() as u32;
                     initial.push(c.get());
                 }
@@ -83,7 +83,7 @@ impl Tape {
         let at = |slot: &[u32], id: Id| slot[id.0 as usize];
         for &id in &reachable {
             let op = match graph.node(id) {
-                Node::Const(_) | Node::Var(_) => continue,
+                Node::Const(_) | Node::Rounding(..) | Node::Var(_) => continue,
                 Node::Sin(a) => Op::Sin(at(&slot, *a)),
                 Node::Cos(a) => Op::Cos(at(&slot, *a)),
                 Node::Sqrt(a) => Op::Sqrt(at(&slot, *a)),

@@ -84,7 +84,7 @@ pub(crate) fn rounded_once(graph: &Graph, id: Id, sum_uses: &HashMap<Id, usize>)
     let computed = factors.iter().all(|&f| {
         !matches!(
             graph.node(f),
-            Node::Var(_) | Node::Sin(_) | Node::Cos(_) | Node::Const(_)
+            Node::Var(_) | Node::Sin(_) | Node::Cos(_) | Node::Const(_) | Node::Rounding(..)
         )
     });
     ROUND_SHARED_PRODUCTS_ONCE && computed && sum_uses.get(&id).copied().unwrap_or(0) >= 2

@@ -128,6 +128,29 @@ impl<T: RealField + Copy, const F: bool> Value<T, F> {
         Value(nalgebra::convert(x))
     }
 
+    /// A constant of the scalar's precision: `x` times `(ε_T / ε_f64)^power`, `T`'s machine
+    /// epsilon over `f64`'s (`2²⁹` for `f32`, 1 for `f64` and any other scalar), so that a
+    /// number set against `f64`'s rounding (a lean that must outweigh it, a threshold just
+    /// above it) keeps its place against `T`'s. For `f64` it is `x` exactly.
+    #[inline(always)]
+    pub fn rounding_constant(x: f64, power: i32) -> Self {
+        let ratio = if TypeId::of::<T>() == TypeId::of::<f32>() {
+            f64::from(f32::EPSILON) / f64::EPSILON
+        } else {
+            1.0
+        };
+        // A power of two each step, so exact; `powi` is not in `core`.
+        let mut scaled = x;
+        for _ in 0..power.unsigned_abs() {
+            scaled = if power > 0 {
+                scaled * ratio
+            } else {
+                scaled / ratio
+            };
+        }
+        Value(nalgebra::convert(scaled))
+    }
+
     /// The sign: 1 above zero, -1 below, 0 at zero (`signum` gives 1 there), NaN for NaN.
     /// The direction of Coulomb friction.
     #[inline(always)]
@@ -441,6 +464,28 @@ mod tests {
         assert_eq!(bound, 2f64.powi(-14));
         check::<f32, false>(bound);
         check::<f32, true>(bound);
+    }
+
+    /// A constant of the scalar's precision is `x ε_T^p / ε_f64^p`: the number itself in
+    /// `f64`, in `f32` that times `2^(29 p)`, which is a power of two (each digit kept), and
+    /// the same against `f32`'s epsilon as the `f64` number against `f64`'s.
+    #[test]
+    fn a_rounding_constant_keeps_its_place_against_the_scalars_epsilon() {
+        for (x, p) in [(1e-28, 2), (300.0 * f64::EPSILON, 1), (0.75, 0), (5e-3, -1)] {
+            assert_eq!(Value::<f64>::rounding_constant(x, p).0, x);
+            let f32_value = f64::from(Value::<f32>::rounding_constant(x, p).0);
+            let want = x * 2f64.powi(29 * p);
+            assert!((f32_value - want).abs() <= want * 1e-7, "{x:e}, {p}");
+            let ratio = |v: f64, eps: f64| v / eps.powi(p);
+            let (a, b) = (
+                ratio(x, f64::EPSILON),
+                ratio(f32_value, f64::from(f32::EPSILON)),
+            );
+            assert!(
+                (a - b).abs() <= a.abs() * 1e-7,
+                "{x:e}, {p}: {a:e} against {b:e}"
+            );
+        }
     }
 
     /// The half turn of `atan2(y, x)` is `atan2(-y, -x)` to an ulp of π in every quadrant and on

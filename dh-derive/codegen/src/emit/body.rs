@@ -136,9 +136,14 @@ pub fn emit_body_and_constants(function: &Function, dof: usize) -> (TokenStream,
     let constants: Vec<TokenStream> = em
         .constants
         .iter()
-        .map(|(v, name)| {
+        .map(|(v, power, name)| {
             let lit = literal(v.get());
-            quote!(let #name: Value<Real, F> = Value::constant(#lit);)
+            if *power == 0 {
+                quote!(let #name: Value<Real, F> = Value::constant(#lit);)
+            } else {
+                let power = proc_macro2::Literal::i32_unsuffixed(i32::from(*power));
+                quote!(let #name: Value<Real, F> = Value::rounding_constant(#lit, #power);)
+            }
         })
         .collect();
     // Arithmetic on `Value` and `Product` fuses each product into the addition that takes
@@ -159,7 +164,7 @@ pub fn emit_body_and_constants(function: &Function, dof: usize) -> (TokenStream,
         #(#statements)*
         #ret
     };
-    (body, em.constants.iter().map(|(v, _)| v.get()).collect())
+    (body, em.constants.iter().map(|(v, ..)| v.get()).collect())
 }
 
 /// How often each node is used, counting the return value and the guards; and how often as a
@@ -263,7 +268,11 @@ fn read_inputs(
 fn wanted_names(function: &Function) -> HashMap<Id, String> {
     let mut wanted: HashMap<Id, String> = HashMap::default();
     for (id, name) in function.outputs.iter().zip(&function.output_names) {
-        if !name.is_empty() && !matches!(function.graph.node(*id), Node::Const(_) | Node::Var(_)) {
+        let atom = matches!(
+            function.graph.node(*id),
+            Node::Const(_) | Node::Rounding(..) | Node::Var(_)
+        );
+        if !name.is_empty() && !atom {
             wanted.entry(*id).or_insert_with(|| name.clone());
         }
     }
@@ -288,7 +297,7 @@ fn bind_node(
     let graph = em.graph;
     if matches!(
         graph.node(id),
-        Node::Const(_) | Node::Var(_) | Node::Sin(_) | Node::Cos(_)
+        Node::Const(_) | Node::Rounding(..) | Node::Var(_) | Node::Sin(_) | Node::Cos(_)
     ) {
         return None;
     }

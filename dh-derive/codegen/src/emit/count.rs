@@ -38,7 +38,7 @@ pub fn count_nodes(graph: &Graph, roots: &[Id]) -> OpCount {
     let nodes = graph.reachable(roots);
     for &id in &nodes {
         match graph.node(id) {
-            Node::Const(_) | Node::Var(_) => {}
+            Node::Const(_) | Node::Rounding(..) | Node::Var(_) => {}
             Node::Sin(_) | Node::Cos(_) => ops.trig += 1,
             Node::Sqrt(_) => ops.sqrt += 1,
             Node::Sign(_) | Node::Clamped(..) => ops.sign += 1,

@@ -32,19 +32,29 @@ pub(super) struct Emitter<'g> {
     /// The bound nodes whose expression is a [`Kind::Product`].
     pub(super) products: HashSet<Id>,
     /// Constants by value, with their names.
-    pub(super) constants: Vec<(Num, Ident)>,
+    pub(super) constants: Vec<(Num, i8, Ident)>,
     /// Memo of [`Emitter::ready`].
     pub(super) ready: HashMap<Id, u32>,
 }
 
 impl<'g> Emitter<'g> {
     pub(super) fn constant_ident(&mut self, v: f64) -> Ident {
+        self.constant_ident_of(v, 0)
+    }
+
+    /// The binding of the number `v` of the scalar's precision `power` ([`Node::Rounding`];
+    /// 0 for a plain number).
+    fn constant_ident_of(&mut self, v: f64, power: i8) -> Ident {
         let num = Num::new(v);
-        if let Some((_, id)) = self.constants.iter().find(|(n, _)| *n == num) {
+        if let Some((.., id)) = self
+            .constants
+            .iter()
+            .find(|(n, p, _)| *n == num && *p == power)
+        {
             return id.clone();
         }
         let id = format_ident!("k{}", self.constants.len());
-        self.constants.push((num, id.clone()));
+        self.constants.push((num, power, id.clone()));
         id
     }
 
@@ -125,6 +135,11 @@ impl<'g> Emitter<'g> {
         }
         match self.graph.node(id).clone() {
             Node::Const(c) => self.number(c.get()),
+            Node::Rounding(c, power) => {
+                // Positive where the derivations make them; a sign would go with the use.
+                let id = self.constant_ident_of(c.get(), power);
+                (quote!(#id), Prec::Atom, Kind::Value)
+            }
             Node::Var(_) => unreachable!("inputs are always bound"),
             Node::Sin(a) => {
                 let a = self.operand(a, Prec::Atom);

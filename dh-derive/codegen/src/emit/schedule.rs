@@ -14,7 +14,7 @@ impl<'g> Emitter<'g> {
             return r;
         }
         let r = match self.graph.node(id).clone() {
-            Node::Const(_) | Node::Var(_) => 0,
+            Node::Const(_) | Node::Rounding(..) | Node::Var(_) => 0,
             Node::Sin(a) | Node::Cos(a) => self.ready(a) + latency(Op::Trig),
             Node::Sqrt(a) => self.ready(a) + latency(Op::Sqrt),
             Node::Sign(a) | Node::HalfTurn(a) => self.ready(a) + latency(Op::Arith),

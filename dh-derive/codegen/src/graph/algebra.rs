@@ -297,6 +297,7 @@ impl Graph {
     pub(super) fn copy_atom(&mut self, node: &Node, map: impl Fn(&Id) -> Id) -> Id {
         match node {
             Node::Const(c) => self.constant(c.get()),
+            Node::Rounding(c, p) => self.rounding(c.get(), *p),
             Node::Var(v) => self.var(v.kind, v.index),
             Node::Sin(a) => self.sin(map(a)),
             Node::Cos(a) => self.cos(map(a)),

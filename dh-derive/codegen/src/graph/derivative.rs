@@ -21,7 +21,7 @@ impl Graph {
             return d;
         }
         let d = match self.node(id).clone() {
-            Node::Const(_) => self.constant(0.0),
+            Node::Const(_) | Node::Rounding(..) => self.constant(0.0),
             Node::Var(v) => match dir {
                 Direction::Partial(w) if w == v => self.constant(1.0),
                 Direction::Partial(_) => self.constant(0.0),

@@ -124,6 +124,11 @@ impl Num {
 pub enum Node {
     /// A number.
     Const(Num),
+    /// `(x, power)`: a number of the scalar's precision, `x (ε_T / ε_f64)^power` with `ε_T`
+    /// the scalar's machine epsilon: `x` in `f64` (and here), `x 2^(29 power)` in `f32`. A
+    /// number set against rounding (a closed form's lean, which must outweigh the rounding of
+    /// what it leans, and stay far below its digits); never folded with other numbers.
+    Rounding(Num, i8),
     /// An input.
     Var(Var),
     /// `sin` of an angle expression.
@@ -202,6 +207,15 @@ impl Graph {
         self.intern(Node::Const(Num::new(v)))
     }
 
+    /// A number of the scalar's precision ([`Node::Rounding`]); a plain constant for
+    /// `power` 0.
+    pub fn rounding(&mut self, x: f64, power: i8) -> Id {
+        if power == 0 {
+            return self.constant(x);
+        }
+        self.intern(Node::Rounding(Num::new(x), power))
+    }
+
     /// An input variable.
     pub fn var(&mut self, kind: VarKind, index: usize) -> Id {
         self.intern(Node::Var(Var { kind, index }))
@@ -228,7 +242,7 @@ impl Graph {
         for Id(k) in self.reachable(outputs) {
             let k = k as usize;
             values[k] = match &self.nodes[k] {
-                Node::Const(c) => c.get(),
+                Node::Const(c) | Node::Rounding(c, _) => c.get(),
                 Node::Var(v) => input(*v),
                 Node::Sin(a) => values[a.0 as usize].sin(),
                 Node::Cos(a) => values[a.0 as usize].cos(),
@@ -279,7 +293,7 @@ impl Graph {
     /// The direct operands of a node, in order.
     pub fn operands(&self, id: Id) -> Operands<'_> {
         match self.node(id) {
-            Node::Const(_) | Node::Var(_) => Operands::Fixed([Id(0); 2], 0..0),
+            Node::Const(_) | Node::Rounding(..) | Node::Var(_) => Operands::Fixed([Id(0); 2], 0..0),
             Node::Sin(a) | Node::Cos(a) | Node::Sqrt(a) | Node::Sign(a) | Node::HalfTurn(a) => {
                 Operands::Fixed([*a, *a], 0..1)
             }

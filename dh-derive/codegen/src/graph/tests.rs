@@ -223,6 +223,47 @@ fn a_negative_numbers_root_stays_a_node() {
     assert_eq!(g.as_const(two), Some(2.0));
 }
 
+/// A number of the scalar's precision is its `f64` value wherever the graph evaluates it (the
+/// graph, the tape), its derivative zero, and it is never folded with another number: a
+/// product or sum with one keeps it as a factor or term, so that the emitted code can scale
+/// it for its scalar; at power 0 it is a plain number.
+#[test]
+fn a_rounding_number_is_its_value_and_is_never_folded() {
+    let mut g = Graph::new();
+    let x = g.var(VarKind::Q, 0);
+    let lean = g.rounding(3e-28, 2);
+    assert_eq!(g.as_const(lean), None);
+    assert_eq!(g.rounding(0.5, 0), g.constant(0.5));
+    let two = g.constant(2.0);
+    let doubled = g.mul(two, lean);
+    assert_eq!(g.as_const(doubled), None, "2 × it stays a product of it");
+    let shifted = g.add(lean, two);
+    assert_eq!(g.as_const(shifted), None, "it + 2 stays a sum with it");
+    let f = g.mul(lean, x);
+    let f = g.add(f, shifted);
+    let df = g.derivative(
+        f,
+        Direction::Partial(Var {
+            kind: VarKind::Q,
+            index: 0,
+        }),
+    );
+    let dlean = g.derivative(
+        lean,
+        Direction::Partial(Var {
+            kind: VarKind::Q,
+            index: 0,
+        }),
+    );
+    assert!(g.is(dlean, 0.0));
+    let values = g.evaluate(&[f, df, doubled], &|_| 5.0);
+    assert_eq!(values, [5.0 * 3e-28 + (3e-28 + 2.0), 3e-28, 6e-28]);
+    let tape = crate::tape::Tape::new(&g, &[f, df, doubled], &[VarKind::Q], &[1]);
+    let mut taped = [0.0; 3];
+    tape.evaluate(&[&[5.0]], &mut tape.scratch(), &mut taped);
+    assert_eq!(taped.to_vec(), values);
+}
+
 #[test]
 fn right_angles_are_exact() {
     assert_eq!(exact_cos(std::f64::consts::FRAC_PI_2), 0.0);
