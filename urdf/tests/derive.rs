@@ -202,3 +202,46 @@ fn the_ur5s_closed_form_reaches_its_home_pose_and_its_stretched_singular_poses()
     closed_form_at_the_ends_of_the_reach(&Ur5);
     closed_form_at_the_ends_of_the_reach(&Ur5Standard);
 }
+
+/// The same in `f32`, where the closed form's leans at the wrist's singularity take `f32`'s
+/// rounding as theirs ([`dh_model::__private::Value::rounding_constant`]): targets at the
+/// singularity (`q₅ = 0`, with the elbow anywhere, stretched or folded, or stretched with the
+/// offset in line as in the home pose) and near it each get a branch of their own shoulder (to
+/// 10⁻³), every branch reaching the `f64` pose to 1e-4. With `f64`'s leans, 96 of 2 000
+/// targets at `q₅ = 0` got no branch, 515 of 2 000 stretched or folded there, and 1 984 of
+/// 2 000 in line, and branches missed the pose by up to 1.5·10⁻³.
+#[test]
+fn the_ur5s_closed_form_in_f32_keeps_its_branches_at_the_wrists_singularity() {
+    use dh_model::ClosedFormIk;
+    use dh_model::nalgebra::Matrix4;
+    use std::f64::consts::PI;
+    let mut targets = vec![[0.0, -PI / 2.0, 0.0, -PI / 2.0, 0.0, 0.0]];
+    for k in 0..600u64 {
+        let r = |i: u64| {
+            let x = ((k * 6 + i).wrapping_mul(0x9e37_79b9_7f4a_7c15) >> 11) as f64;
+            (x / (1u64 << 53) as f64) * 6.0 - 3.0
+        };
+        let (q3, q4) = match k % 4 {
+            0 => (r(2), r(3)),
+            1 => (0.0, r(3)),
+            2 => (PI, r(3)),
+            _ => (0.0, -PI / 2.0),
+        };
+        let q5 = [0.0, PI, 1e-6, 1e-3][(k / 4 % 4) as usize];
+        targets.push([r(0), r(1), q3, q4, q5, r(5)]);
+    }
+    for q in &targets {
+        let q = SVector::<f64, 6>::from_column_slice(q);
+        let pose = Ur5.forward_kinematics(&q);
+        let pose32: Matrix4<f32> = pose.map(|x| x as f32);
+        let branches = Ur5.closed_form_ik(&pose32);
+        let mut own = false;
+        for (b, solution) in branches.iter() {
+            let solution = solution.map(f64::from);
+            let err = (Ur5.forward_kinematics(&solution) - pose).abs().max();
+            assert!(err <= 1e-4, "q = {q}: branch {b} off by {err:e}");
+            own |= angle_gap(&solution.as_slice()[..1], &q.as_slice()[..1]) < 1e-3;
+        }
+        assert!(own, "q = {q}: no branch of its shoulder: {branches:?}");
+    }
+}

@@ -930,25 +930,33 @@ fn three_parallel(g: &mut Graph, zero: &Zero, w: [f64; 3], choice: &Choice) -> D
 ///   lean of `PULL ε |sin q₅|` turns the turn by `PULL ε / |sin q₅|` at most, which leaves
 ///   the pose `PULL ε` off (about `7·10⁻¹⁴`), and outweighs the rounding where the target's turn
 ///   is the last that reaches. Farther out that rounding misses no reach, and the pull stops.
-/// - **Strongly**, [`EDGE_LEAN`] times the weak lean, at the end of the reach (`D²` within
+/// - **Strongly**, [`STRONG_LEAN`] per metre, at the end of the reach (`D²` within
 ///   [`EDGE_BAND`] of `D_max²`: the elbow stretched and the offset in line with it, as in the
 ///   UR's upright home pose). Only `β = 0` reaches there, to about 10⁻⁶, and rounding leaves
 ///   the turn farther off than that for `|sin q₅|` below about 10⁻¹⁰: every such target at
 ///   the singularity got no branch. The strong lean is taken where the pair points within a
-///   right angle of the lean (or is under 10⁻²⁶ long, `|sin q₅| < 10⁻¹³`): it takes the turn
-///   to the lean's, within `3·10⁻³` of the target's own there, so joint 6 takes up nearly all
-///   of it. A pair pointing away is the other wrist's branch (`−q₅`, the turn a half turn off),
-///   which does not reach there; it gets no branch, where the strong lean would have made it
-///   one `2 |sin q₅|` off the pose.
+///   right angle of the lean (or is shorter than [`SHORT_PAIR`], mostly rounding): it takes
+///   the turn to the lean's, within `3·10⁻³` of the target's own there, so joint 6 takes up
+///   nearly all of it. A pair pointing away is the other wrist's branch (`−q₅`, the turn a
+///   half turn off), which does not reach there; it gets no branch, where the strong lean
+///   would have made it one `2 |sin q₅|` off the pose.
+///
+/// Every number set against rounding here (the three leans' scales, the short pair) is of
+/// the scalar's precision ([`crate::graph::Node::Rounding`]): the numbers
+/// below are `f64`'s, and in `f32` each is as many of `f32`'s roundings (its powers of `ε`
+/// scaled by `2²⁹` each), so the leans outweigh `f32`'s rounding as they do `f64`'s. The
+/// distances (`EDGE_BAND`, `PULL_BELOW`) are the arm's and the same in every scalar.
 ///
 /// Measured on 17 400 UR5 targets at the ends of the reach with `q₅` from 0 to 10⁻² and π
 /// (stretched, folded, in line to within `5·10⁻³`): with the weak lean alone 6 639 got no
 /// branch; now none does, and every branch reaches the pose to `5·10⁻¹³` (the pull's share
 /// about `7·10⁻¹⁴`, the strong lean's the rest, largest where the offset is `3·10⁻³` out of
-/// line and `|sin q₅| ≈ 3·10⁻¹⁰`).
+/// line and `|sin q₅| ≈ 3·10⁻¹⁰`). In `f32`, on 2 000 targets each at `q₅ = 0` (with the
+/// elbow anywhere, stretched or folded, or in line), `10⁻⁶` and `10⁻³`: none without a branch
+/// or its own shoulder, every branch to `3·10⁻⁵`, where `f64`'s leans left up to 1 984 of
+/// 2 000 without a branch and branches `1.5·10⁻³` off.
 struct Lean {
-    /// The offset across the axes, `ℓ_⊥`, and it turned by a right angle, `h2 × ℓ_⊥`, both
-    /// scaled by the weak lean.
+    /// The offset across the axes, `ℓ_⊥`, and it turned by a right angle, `h2 × ℓ_⊥`.
     along: [f64; 3],
     turned: [f64; 3],
     h2: [f64; 3],
@@ -958,22 +966,21 @@ struct Lean {
     top: f64,
     /// `D_max² (1 − EDGE_BAND)`: where the end of the reach starts.
     edge: f64,
-    /// The weak lean's length at the end of the reach, 10⁻²⁶ of it: how far a pair may point
-    /// away from the lean there and still take the strong one (a pair that short is
-    /// `|sin q₅| < 10⁻¹³`).
-    margin: f64,
-    /// The pull per unit of `|sin q₅|`, relative to the weak lean.
-    pull: f64,
+    /// `1 / (ℓ (ℓ² + m²))`: the lean, `ℓ D (D² + ℓ² + m²)` long within a factor of ten, times
+    /// this is about `D`.
+    unit: f64,
+    /// The lean's length at the end of the reach, `ℓ D_max (D_max² + ℓ² − m²)`.
+    edge_length: f64,
 }
 
 /// The lean of one wrist centre, before the pair's side is known.
 struct Toward {
-    /// The turn `β = 0`, `ℓ D (cos, sin)` (times the weak lean's scale).
+    /// The turn `β = 0`, `ℓ D (cos, sin)`.
     zero: (Id, Id),
     /// It times `cos β`, and times `sin β` turned by a right angle.
     along: (Id, Id),
     across: (Id, Id),
-    /// `EDGE_LEAN / 2` at the end of the reach, 0 before it.
+    /// Half the strong lean's scale at the end of the reach, 0 before it.
     strong: Id,
 }
 
@@ -988,26 +995,24 @@ impl Lean {
         let (l2, m2) = (dot(offset, offset), dot(upper, upper) + dot(lower, lower));
         let l = l2.sqrt();
         let farthest = norm(upper) + norm(lower) + l;
-        // The lean is about ℓ D (D² + ℓ² + m²) long before it is scaled. ℓ is not zero: a
-        // wrist centre on axis 4 would make axes 4, 5 and 6 meet, and the arm a spherical
-        // wrist, which `structure` takes first.
-        let k = SINGULAR_LEAN / (l * (l2 + m2));
+        // ℓ is not zero: a wrist centre on axis 4 would make axes 4, 5 and 6 meet, and the arm
+        // a spherical wrist, which `structure` takes first.
         Lean {
-            along: scale(k, offset),
-            turned: scale(k, cross(h2, offset)),
+            along: offset,
+            turned: cross(h2, offset),
             h2,
             shift: l2 - m2,
             slope: l / farthest,
             top: l * farthest,
             edge: farthest * farthest * (1.0 - EDGE_BAND),
-            margin: 1e-26 * k * l * farthest * (farthest * farthest + l2 - m2),
-            pull: PULL * f64::EPSILON / SINGULAR_LEAN,
+            unit: 1.0 / (l * (l2 + m2)),
+            edge_length: l * farthest * (farthest * farthest + l2 - m2),
         }
     }
 
     /// The lean for the wrist centre `from_2` from joint 2.
     fn toward(&self, g: &mut Graph, from_2: V3) -> Toward {
-        // The turn that takes the offset to the wrist centre, ℓ D (cos, sin), times k.
+        // The turn that takes the offset to the wrist centre, ℓ D (cos, sin).
         let (along, turned) = (g.v3(self.along), g.v3(self.turned));
         let (x, y) = (g.dot(along, from_2), g.dot(turned, from_2));
         // D², the wrist centre's distance across the axes.
@@ -1019,12 +1024,12 @@ impl Lean {
         let s = add_const(g, s, self.top);
         let (cx, cy) = (g.mul(c, x), g.mul(c, y));
         let (sx, sy) = (g.mul(s, x), g.mul(s, y));
-        // ¼ EDGE_LEAN (1 + sign(D² − edge)).
+        // ½ STRONG_LEAN (1 + sign(D² − edge)) / 2.
         let beyond = add_const(g, d2, -self.edge);
         let beyond = g.sign(beyond);
-        let quarter = 0.25 * EDGE_LEAN;
-        let strong = g.scale(quarter, beyond);
-        let strong = add_const(g, strong, quarter);
+        let beyond = add_const(g, beyond, 1.0);
+        let quarter = g.rounding(0.25 * STRONG_LEAN * self.unit, 1);
+        let strong = g.mul(quarter, beyond);
         Toward {
             zero: (x, y),
             along: (cx, cy),
@@ -1048,29 +1053,32 @@ impl Lean {
             let (bx, by) = (g.mul(side, bx), g.mul(side, by));
             (g.add(ax, bx), g.add(ay, by))
         };
-        // Whether the pair points within a right angle of the lean, or nearly: of its part
-        // along β = 0, which is nearly all of it where this counts (the end of the reach,
-        // where sin β ≈ 0), so that this need not wait for the side.
+        // Whether the pair points within a right angle of the lean, or is shorter than
+        // SHORT_PAIR: of its part along β = 0, which is nearly all of it where this counts
+        // (the end of the reach, where sin β ≈ 0), so that this need not wait for the side.
         let within = {
             let (ax, ay) = toward.along;
             let (a, b) = (g.mul(x, ax), g.mul(y, ay));
             let d = g.add(a, b);
-            let d = add_const(g, d, self.margin);
+            let margin = g.rounding(SHORT_PAIR * self.edge_length, 2);
+            let d = g.add(d, margin);
             g.sign(d)
         };
-        // The pull, ½ PULL ε / SINGULAR_LEAN |sin q₅| (1 + sign(PULL_BELOW² − sin² q₅)).
+        // The pull, ½ PULL ε |sin q₅| (1 + sign(PULL_BELOW² − sin² q₅)), per unit.
         let pulled = {
             let r2 = g.mul(root, root);
             let r2 = g.neg(r2);
             let below = add_const(g, r2, PULL_BELOW * PULL_BELOW);
             let below = g.sign(below);
-            let k = g.scale(0.5 * self.pull, root);
-            let kb = g.mul(k, below);
-            g.add(k, kb)
+            let below = add_const(g, below, 1.0);
+            let half = g.rounding(0.5 * PULL * f64::EPSILON * self.unit, 1);
+            let k = g.mul(half, root);
+            g.mul(k, below)
         };
-        // 1 + pull + EDGE_LEAN ¼ (1 + beyond) (1 + within).
+        // weak + pull + strong ¼ (1 + beyond) (1 + within), per unit.
         let weight = {
-            let base = add_const(g, pulled, 1.0);
+            let weak = g.rounding(SINGULAR_LEAN * self.unit, 2);
+            let base = g.add(weak, pulled);
             let base = g.add(base, toward.strong);
             let strong = g.mul(toward.strong, within);
             g.add(strong, base)
@@ -1080,26 +1088,31 @@ impl Lean {
     }
 }
 
-/// How far the three-parallel arm's turn of joints 2 to 4 leans weakly ([`Lean`]), relative
-/// to the pair it is read from.
+/// How far the three-parallel arm's turn of joints 2 to 4 leans weakly ([`Lean`]), per metre
+/// of `D` relative to the pair it is read from: 10⁻²⁸ in `f64`, about 2 000 `ε²` of the scalar
+/// ([`crate::graph::Node::Rounding`]).
 const SINGULAR_LEAN: f64 = 1e-28;
 
-/// How much stronger the lean is at the end of the reach, where it points the pair where it
-/// already points ([`Lean`]): 10⁻¹⁹ per metre, 10⁶ times the pair's rounding at
-/// `|sin q₅| = 10⁻¹⁰`.
-const EDGE_LEAN: f64 = 1e9;
+/// How strongly the lean leans at the end of the reach, where it points the pair where it
+/// already points ([`Lean`]): 10⁻¹⁹ per metre in `f64`, 10⁶ times the pair's rounding at
+/// `|sin q₅| = 10⁻¹⁰`; about 450 `ε` of the scalar times 10⁻⁶.
+const STRONG_LEAN: f64 = 1e-19;
+
+/// The length below which a pair takes the strong lean whichever way it points ([`Lean`]),
+/// relative to the lean: `(100 ε)²` (`|sin q₅| < 100 ε`), where it is mostly rounding.
+const SHORT_PAIR: f64 = 100.0 * f64::EPSILON * 100.0 * f64::EPSILON;
 
 /// How far the lean pulls the turn near the singularity, in the pair's rounding
 /// (`ε / |sin q₅|`) at most ([`Lean`]).
 const PULL: f64 = 300.0;
 
-/// Where the pull stops ([`Lean`]): from `|sin q₅| = 10⁻²` on, the pair's rounding turns the
-/// turn by `2·10⁻¹⁴` at most, which leaves no target just out of reach.
+/// Where the pull stops ([`Lean`]): from `|sin q₅| = 10⁻²` on, the pair's rounding (of any
+/// scalar) turns the turn by less than a target just inside the reach tolerates.
 const PULL_BELOW: f64 = 1e-2;
 
 /// The share of `D_max²` within which the arm is at the end of its reach ([`Lean`]): there
 /// the turns that reach are within `3·10⁻³` of `β = 0`, and the strong lean, which takes the
-/// turn there, leaves the pose `3·10⁻³ √(10⁻¹⁹)`, 10⁻¹², off at most.
+/// turn there, leaves the pose `3·10⁻³ √(10⁻¹⁹)`, 10⁻¹², off at most in `f64`.
 const EDGE_BAND: f64 = 1e-6;
 
 /// `(a + i b)(c + i d)` for angles as cosine and sine.
