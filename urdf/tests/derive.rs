@@ -207,9 +207,9 @@ fn the_ur5s_closed_form_reaches_its_home_pose_and_its_stretched_singular_poses()
 /// rounding as theirs ([`dh_model::__private::Value::rounding_constant`]): targets at the
 /// singularity (`q₅ = 0`, with the elbow anywhere, stretched or folded, or stretched with the
 /// offset in line as in the home pose) and near it each get a branch of their own shoulder (to
-/// 10⁻³), every branch reaching the `f64` pose to 1e-4. With `f64`'s leans, 96 of 2 000
-/// targets at `q₅ = 0` got no branch, 515 of 2 000 stretched or folded there, and 1 984 of
-/// 2 000 in line, and branches missed the pose by up to 1.5·10⁻³.
+/// 10⁻³), every branch reaching the `f64` pose to 1e-4. With `f64`'s leans, 128 of these 601
+/// targets got no branch, 7 more none of their own shoulder, and one a branch more than 1e-4
+/// off the pose.
 #[test]
 fn the_ur5s_closed_form_in_f32_keeps_its_branches_at_the_wrists_singularity() {
     use dh_model::ClosedFormIk;

@@ -1024,7 +1024,7 @@ impl Lean {
         let s = add_const(g, s, self.top);
         let (cx, cy) = (g.mul(c, x), g.mul(c, y));
         let (sx, sy) = (g.mul(s, x), g.mul(s, y));
-        // ½ STRONG_LEAN (1 + sign(D² − edge)) / 2.
+        // Half the strong lean at the end of the reach: ¼ STRONG_LEAN (1 + sign(D² − edge)).
         let beyond = add_const(g, d2, -self.edge);
         let beyond = g.sign(beyond);
         let beyond = add_const(g, beyond, 1.0);

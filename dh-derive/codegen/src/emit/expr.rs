@@ -31,7 +31,8 @@ pub(super) struct Emitter<'g> {
     pub(super) names: HashMap<Id, Ident>,
     /// The bound nodes whose expression is a [`Kind::Product`].
     pub(super) products: HashSet<Id>,
-    /// Constants by value, with their names.
+    /// Constants by value and by their power of the scalar's precision (0 for a plain number,
+    /// [`Node::Rounding`]'s otherwise), with their names.
     pub(super) constants: Vec<(Num, i8, Ident)>,
     /// Memo of [`Emitter::ready`].
     pub(super) ready: HashMap<Id, u32>,
@@ -136,7 +137,7 @@ impl<'g> Emitter<'g> {
         match self.graph.node(id).clone() {
             Node::Const(c) => self.number(c.get()),
             Node::Rounding(c, power) => {
-                // Positive where the derivations make them; a sign would go with the use.
+                // Bound as it is, sign and all (the derivations make them positive).
                 let id = self.constant_ident_of(c.get(), power);
                 (quote!(#id), Prec::Atom, Kind::Value)
             }
