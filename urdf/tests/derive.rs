@@ -139,22 +139,29 @@ fn closed_form_at_pinocchio_poses<R: dh_model::ClosedFormIk<6>>(robot: &R) {
             let x = ((k * 6 + i as u64).wrapping_mul(0x9e37_79b9_7f4a_7c15) >> 11) as f64;
             (x / (1u64 << 53) as f64) * 6.0 - 3.0
         });
-        let pose = robot.forward_kinematics(&q);
-        let branches = robot.closed_form_ik(&pose);
-        for (b, solution) in branches.iter() {
-            let err = (robot.forward_kinematics(solution) - pose).abs().max();
-            assert!(err <= 1e-12, "case {k}: branch {b} off by {err:e}");
-        }
-        let nearest = branches
-            .as_slice()
-            .iter()
-            .map(|b| angle_gap(b.as_slice(), q.as_slice()))
-            .fold(f64::INFINITY, f64::min);
-        assert!(
-            nearest < 1e-9,
-            "case {k}: q = {q} not a branch: {branches:?}"
-        );
+        let nearest = nearest_branch(robot, &q, 6);
+        assert!(nearest < 1e-9, "case {k}: q = {q} not a branch");
     }
+}
+
+/// The closed form's branches for the pose of `q`, each reaching it to 1e-12; the largest gap
+/// to `q` of the nearest one over its first `joints` joints.
+fn nearest_branch<R: dh_model::ClosedFormIk<6>>(
+    robot: &R,
+    q: &SVector<f64, 6>,
+    joints: usize,
+) -> f64 {
+    let pose = robot.forward_kinematics(q);
+    let branches = robot.closed_form_ik(&pose);
+    for (b, solution) in branches.iter() {
+        let err = (robot.forward_kinematics(solution) - pose).abs().max();
+        assert!(err <= 1e-12, "q = {q}: branch {b} off by {err:e}");
+    }
+    branches
+        .as_slice()
+        .iter()
+        .map(|b| angle_gap(&b.as_slice()[..joints], &q.as_slice()[..joints]))
+        .fold(f64::INFINITY, f64::min)
 }
 
 #[test]
@@ -183,17 +190,8 @@ fn closed_form_at_the_ends_of_the_reach<R: dh_model::ClosedFormIk<6>>(robot: &R)
     }
     for q in &targets {
         let q = SVector::<f64, 6>::from_column_slice(q);
-        let pose = robot.forward_kinematics(&q);
-        let branches = robot.closed_form_ik(&pose);
-        for (b, solution) in branches.iter() {
-            let err = (robot.forward_kinematics(solution) - pose).abs().max();
-            assert!(err <= 1e-12, "q = {q}: branch {b} off by {err:e}");
-        }
-        let own = branches
-            .as_slice()
-            .iter()
-            .any(|b| angle_gap(&b.as_slice()[..1], &q.as_slice()[..1]) < 1e-6);
-        assert!(own, "q = {q}: no branch of its shoulder: {branches:?}");
+        let nearest = nearest_branch(robot, &q, 1);
+        assert!(nearest < 1e-6, "q = {q}: no branch of its shoulder");
     }
 }
 

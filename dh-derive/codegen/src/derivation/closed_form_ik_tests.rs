@@ -778,18 +778,24 @@ fn a_three_parallel_wrist_at_its_singularity_keeps_its_branches() {
     let mut next = angles(777);
     for k in 0..3000 {
         let q = [next(), next(), next(), next(), near[k % near.len()], next()];
-        let pose = numeric.forward_kinematics(&q);
-        let (_, pairs) = branches(&ur5, pose.as_slice());
-        every_way_reaches(&numeric, &pairs, &pose, &format!("q = {q:?}"));
-        let own = pairs
-            .iter()
-            .any(|(b, _)| angle_gap(&b[..1], &q[..1]) < 1e-9);
-        assert!(
-            own,
-            "q = {q:?}: {} branches, none of its shoulder",
-            pairs.len()
-        );
+        keeps_its_shoulder(&ur5, &numeric, &q, 1e-9);
     }
+}
+
+/// The branches of `q`'s pose reach it, both ways ([`every_way_reaches`]), and one of them
+/// has `q`'s own shoulder (joint 1 to `near`).
+fn keeps_its_shoulder(spec: &RobotSpec, numeric: &NumericModel, q: &[f64; 6], near: f64) {
+    let pose = numeric.forward_kinematics(q);
+    let (_, pairs) = branches(spec, pose.as_slice());
+    every_way_reaches(numeric, &pairs, &pose, &format!("q = {q:?}"));
+    let own = pairs
+        .iter()
+        .any(|(b, _)| angle_gap(&b[..1], &q[..1]) < near);
+    assert!(
+        own,
+        "q = {q:?}: {} branches, none of its shoulder",
+        pairs.len()
+    );
 }
 
 /// A three-parallel arm at the ends of its reach, at and near its wrist's singularity: the
@@ -798,9 +804,9 @@ fn a_three_parallel_wrist_at_its_singularity_keeps_its_branches() {
 /// shoulders meet), with `q₅` from 0 to 10⁻² and π. There the target's own turn of joints 2
 /// to 4 is one of the last that reach, and the pair's rounding (`ε / |sin q₅|`) left the
 /// point just out of reach: with the weak lean alone, 152 of these 961 targets got no
-/// branch (the home pose among them) and 25 more lost their own shoulder's. Every one must keep its own shoulder's branches (to
-/// 10⁻⁶: where the shoulders meet they are fixed only to about √ε), every branch reaching
-/// the pose to 1e-12.
+/// branch (the home pose among them) and 25 more lost their own shoulder's. Every one must
+/// keep its own shoulder's branches (to 10⁻⁶: where the shoulders meet they are fixed only to
+/// about √ε), every branch reaching the pose to 1e-12.
 #[test]
 fn a_three_parallel_arm_at_the_ends_of_its_reach_keeps_its_branches() {
     let ur5 = six_joints("standard", UR5, [0.0; 3]);
@@ -824,16 +830,6 @@ fn a_three_parallel_arm_at_the_ends_of_its_reach_keeps_its_branches() {
         }
     }
     for q in &targets {
-        let pose = numeric.forward_kinematics(q);
-        let (_, pairs) = branches(&ur5, pose.as_slice());
-        every_way_reaches(&numeric, &pairs, &pose, &format!("q = {q:?}"));
-        let own = pairs
-            .iter()
-            .any(|(b, _)| angle_gap(&b[..1], &q[..1]) < 1e-6);
-        assert!(
-            own,
-            "q = {q:?}: {} branches, none of its shoulder",
-            pairs.len()
-        );
+        keeps_its_shoulder(&ur5, &numeric, q, 1e-6);
     }
 }
