@@ -949,12 +949,13 @@ fn three_parallel(g: &mut Graph, zero: &Zero, w: [f64; 3], choice: &Choice) -> D
 ///
 /// Measured on 17 400 UR5 targets at the ends of the reach with `q₅` from 0 to 10⁻² and π
 /// (stretched, folded, in line to within `5·10⁻³`): with the weak lean alone 6 639 got no
-/// branch; now none does, and every branch reaches the pose to `5·10⁻¹³` (the pull's share
-/// about `7·10⁻¹⁴`, the strong lean's the rest, largest where the offset is `3·10⁻³` out of
-/// line and `|sin q₅| ≈ 3·10⁻¹⁰`). In `f32`, on 2 000 targets each at `q₅ = 0` (with the
-/// elbow anywhere, stretched or folded, or in line), `10⁻⁶` and `10⁻³`: none without a branch
-/// or its own shoulder, every branch to `3·10⁻⁵`, where `f64`'s leans left up to 1 984 of
-/// 2 000 without a branch and branches `1.5·10⁻³` off.
+/// branch; now none does (a second draw of the 6 300 in line left one, beyond the band), and
+/// every branch reaches the pose to `5·10⁻¹³` (the pull's share about `7·10⁻¹⁴`, the strong
+/// lean's the rest, largest where the offset is `3·10⁻³` out of line and `|sin q₅| ≈
+/// 3·10⁻¹⁰`). In `f32`, on 2 000 targets each at `q₅ = 0` (with the elbow anywhere,
+/// stretched or folded, or in line), `10⁻⁶` and `10⁻³`: none without a branch or its own
+/// shoulder, every branch to `3·10⁻⁵`, where `f64`'s leans left up to 1 984 of 2 000 without
+/// a branch and branches `1.5·10⁻³` off.
 struct Lean {
     /// The offset across the axes, `ℓ_⊥`, and it turned by a right angle, `h2 × ℓ_⊥`.
     along: [f64; 3],
