@@ -667,9 +667,9 @@ fn angles(seed: u64) -> impl FnMut() -> f64 {
     }
 }
 
-/// The pose of `q`, at the edge of the arm's reach: every branch reaches it to 1e-12 and one
-/// is `q` to `near`; `outside`, the same target just out of reach, gets no branch that misses
-/// it.
+/// The pose of `q`, at the edge of the arm's reach: every branch, as the graph of all branches
+/// and as its own graph give it, reaches it to 1e-12 and one is `q` to `near`; `outside`, the
+/// same target just out of reach, gets no branch that misses it.
 fn reached_at_the_edge(
     spec: &RobotSpec,
     numeric: &NumericModel,
@@ -680,10 +680,7 @@ fn reached_at_the_edge(
     let pose = numeric.forward_kinematics(q);
     for (target, reachable) in [(&pose, true), (outside, false)] {
         let (_, pairs) = branches(spec, target.as_slice());
-        for (b, _) in &pairs {
-            let err = (numeric.forward_kinematics(b) - target).abs().max();
-            assert!(err <= 1e-12, "q = {q:?}: {b:?} misses by {err:e}");
-        }
+        every_way_reaches(numeric, &pairs, target, &format!("q = {q:?}"));
         if reachable {
             let nearest = pairs
                 .iter()
