@@ -877,9 +877,9 @@ fn derivatives(
     }
 }
 
-/// Largest total-energy error `|T + U − E₀|` over the steps of a passive RK4 simulation (the
-/// motors cancelling the friction, `tau = F(qd)`, and nothing else) of `duration` seconds from `(q, qd)` with step `h`, or `None` where forward
-/// dynamics failed.
+/// Largest total-energy error `|T + U − E₀|` over the steps of a passive RK4 simulation (the motors
+/// cancelling the friction, `tau = F(qd)`, and nothing else) of `duration` seconds from `(q, qd)`
+/// with step `h`, or `None` where forward dynamics failed.
 ///
 /// The largest error along the run, not the error at its end, is what falls as `h⁴`
 /// robustly: the error at one instant has a coefficient that can pass through zero there,

@@ -98,9 +98,9 @@ fn check<const N: usize, R: Robot<N>>(robot: R, name: &str) -> usize {
     states.len()
 }
 
-/// Both instances of every generated function: the one `dh_model::__private::dispatch` (dh-runtime) picks here
-/// (fused, where the processor has AVX2 and FMA and the build does not assume them), and the
-/// one the build targets. The only test of this binary that sets the switch; the others pass
+/// Both instances of every generated function: the one `dh_model::__private::dispatch` (dh-runtime)
+/// picks here (fused, where the processor has AVX2 and FMA and the build does not assume them), and
+/// the one the build targets. The only test of this binary that sets the switch; the others pass
 /// with either instance.
 #[test]
 fn derived_robots_match_the_reference_data_in_both_instances() {

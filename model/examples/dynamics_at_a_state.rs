@@ -1,6 +1,7 @@
 //! Loads a robot description and prints its M, C and G at a state.
 //!
-//! `cargo run -p dh-model --example dynamics_at_a_state [SPEC.toml]` (default: the bundled Puma 560).
+//! `cargo run -p dh-model --example dynamics_at_a_state [SPEC.toml]`
+//! (default: the bundled Puma 560).
 
 use std::process::ExitCode;
 

@@ -42,7 +42,8 @@ fn the_point_mass_review_shows_the_paper_coefficients_in_the_code() {
     ))
     .unwrap();
     let m = dh_codegen::Generated::new(&spec).method_pretty(dh_codegen::Method::MassMatrix);
-    // (m1 + m2) r1² + m2 r2² and 2 m2 r1 r2 for r1 = 0.2032 m, r2 = 0.17526 m, m1 = 0.021 kg, m2 = 0.04 kg.
+    // (m1 + m2) r1² + m2 r2² and 2 m2 r1 r2 for r1 = 0.2032 m, r2 = 0.17526 m,
+    // m1 = 0.021 kg, m2 = 0.04 kg.
     let (r1, r2, m1, m2) = (0.2032_f64, 0.17526_f64, 0.021_f64, 0.04_f64);
     for v in [
         (m1 + m2) * r1 * r1 + m2 * r2 * r2,

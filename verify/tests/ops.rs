@@ -5,8 +5,8 @@ use dh_codegen::Generated;
 use dh_model::ValidSpec;
 use dh_verify::review::BUNDLED;
 
-/// The sines and cosines a method's text computes: two for each angle of a batched
-/// `sin_cos([..])` (both are computed, used or not) or a `.sin_cos()`, one for `.sin()` or `.cos()`.
+/// The sines and cosines a method's text computes: two for each angle of a batched `sin_cos([..])`
+/// (both are computed, used or not) or a `.sin_cos()`, one for `.sin()` or `.cos()`.
 fn trig_in(body: &str) -> usize {
     let mut n = 0;
     if let Some(start) = body.find("::dh_model::__private::sin_cos([") {

@@ -14,14 +14,15 @@
 //! arithmetic on `T`. That is so on targets without the instruction and for scalars other than
 //! `f64` and `f32` (dual numbers, say, whose multiply–add would be done in software).
 //!
-//! Whether a `Value` fuses is its parameter `F`: by default [`FUSED`](crate::cpu::FUSED), the build's own choice
-//! (its target's, never a feature's).
-//! Generated code writes each function's body once, generic over `F`, and calls it through
-//! [`dispatch`](crate::cpu::dispatch): where the build does not assume FMA (a default x86-64 build targets the SSE2
-//! baseline) but the processor running it has AVX2 and FMA, the body runs as an instance with
-//! `F = true` compiled for those instructions, fused arithmetic and the four-lane sine kernel
-//! included, what `-C target-cpu=native` gives (measured in `docs/performance.md`).
-//! [`set_dispatch`](crate::set_dispatch) turns the choice off, for results that are the same bits on every processor.
+//! Whether a `Value` fuses is its parameter `F`: by default [`FUSED`](crate::cpu::FUSED), the
+//! build's own choice (its target's, never a feature's). Generated code writes each function's body
+//! once, generic over `F`, and calls it through [`dispatch`](crate::cpu::dispatch): where the build
+//! does not assume FMA (a default x86-64 build targets the SSE2 baseline) but the processor running
+//! it has AVX2 and FMA, the body runs as an instance with `F = true` compiled for those
+//! instructions, fused arithmetic and the four-lane sine kernel included, what
+//! `-C target-cpu=native` gives (measured in `docs/performance.md`).
+//! [`set_dispatch`](crate::set_dispatch) turns the choice off, for results that are the same bits
+//! on every processor.
 //!
 //! ```
 //! use dh_runtime::__private::Value;
@@ -48,8 +49,8 @@ pub const CLAMP_TOLERANCE: f64 = 512.0;
 #[derive(Clone, Copy, Debug, PartialEq, PartialOrd)]
 pub struct Value<T, const F: bool = FUSED>(pub T);
 
-/// The product `a * b` of two values. Added to anything it becomes one fused multiply–add
-/// where `F` (by default, where [`FUSED`](crate::cpu::FUSED)); used any other way it is the rounded product.
+/// The product `a * b` of two values. Added to anything it becomes one fused multiply–add where `F`
+/// (by default, where [`FUSED`](crate::cpu::FUSED)); used any other way it is the rounded product.
 ///
 /// The rounded product is computed where the product is written (and dropped by the compiler
 /// where a fused addition makes it unused), so unfused code runs the same operations in the

@@ -199,8 +199,8 @@ impl NumericModel {
         lagrangian::lagrangian_inverse_dynamics(&self.spec, q, qd, qdd) + self.friction_torques(qd)
     }
 
-    /// `qdd = M⁻¹ (tau - C qd - G - F(qd))` by `L D Lᵀ`; an error where `M` is singular or nearly so,
-    /// by the rule generated code applies ([`crate::PIVOT_TOLERANCE`]).
+    /// `qdd = M⁻¹ (tau - C qd - G - F(qd))` by `L D Lᵀ`; an error where `M` is singular or nearly
+    /// so, by the rule generated code applies ([`crate::PIVOT_TOLERANCE`]).
     pub fn forward_dynamics(
         &self,
         q: &[f64],

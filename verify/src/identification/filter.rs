@@ -1,14 +1,14 @@
 //! Velocities and accelerations from sampled positions: a zero-phase low-pass filter, then
 //! central differences.
 //!
-//! The filter is a finite impulse response, a sinc of cut-off `f_c` under a Kaiser window
-//! designed for 120 dB (`β = 12.26`, Kaiser's formulas), over a transition band from `0.5 f_c`
-//! to `1.5 f_c`: odd length `L ≈ 7.8 f_s / f_c`, normalised to unit gain at zero frequency. Its taps are
+//! The filter is a finite impulse response, a sinc of cut-off `f_c` under a Kaiser window designed
+//! for 120 dB (`β = 12.26`, Kaiser's formulas), over a transition band from `0.5 f_c` to `1.5 f_c`:
+//! odd length `L ≈ 7.8 f_s / f_c`, normalised to unit gain at zero frequency. Its taps are
 //! symmetric about the centre, so it delays every frequency by the same `(L - 1) / 2` samples,
-//! which the differentiator takes back: the output is aligned with the input, with no phase
-//! lag (what a forward–backward filter achieves, without holding the whole signal). It passes
-//! frequencies below `0.5 f_c` with a gain within 2e-6 of one, and attenuates those above
-//! `1.5 f_c` by at least 110 dB (a test holds both).
+//! which the differentiator takes back: the output is aligned with the input, with no phase lag
+//! (what a forward–backward filter achieves, without holding the whole signal). It passes
+//! frequencies below `0.5 f_c` with a gain within 2e-6 of one, and attenuates those above `1.5 f_c`
+//! by at least 110 dB (a test holds both).
 //!
 //! Then `q̇_k = (q̂_{k+1} - q̂_{k-1}) / 2Δt` and `q̈_k = (q̂_{k+1} - 2 q̂_k + q̂_{k-1}) / Δt²`
 //! on the filtered positions `q̂`, whose error for a motion of frequency `f` is about
@@ -151,9 +151,9 @@ impl Differentiator {
         (self.filter.len() - 1) / 2 + 1
     }
 
-    /// Pushes the sample at `t` (read from `line`); returns the aligned sample that is now
-    /// complete (filtered positions, their derivatives, the torques as logged), if any, or an error if the step from the previous sample is not within 1% of
-    /// the sampling step.
+    /// Pushes the sample at `t` (read from `line`); returns the aligned sample that is now complete
+    /// (filtered positions, their derivatives, the torques as logged), if any, or an error if the
+    /// step from the previous sample is not within 1% of the sampling step.
     pub fn push(
         &mut self,
         line: usize,

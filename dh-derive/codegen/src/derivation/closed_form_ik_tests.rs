@@ -713,12 +713,12 @@ fn an_elbow_stretched_straight_or_folded_keeps_its_branches() {
     }
 }
 
-/// A wrist centre on the circle the shoulder's offset leaves about axis 1 (the bundled Puma's
-/// wrist straight above its shoulder, where its two shoulders meet) keeps its branches: the
-/// square under their root fell below zero by rounding, and 102 of these 300 poses had no
-/// branch. Every branch reaches the pose; the joint values are fixed there only to about √ε
-/// times the arm's leverage (2·10⁻⁵ at most here), so the nearest branch is held to 10⁻⁴. The same targets moved
-/// 10⁻⁹ of their distance toward axis 1, out of reach, get no wrong branch.
+/// A wrist centre on the circle the shoulder's offset leaves about axis 1 (the bundled Puma's wrist
+/// straight above its shoulder, where its two shoulders meet) keeps its branches: the square under
+/// their root fell below zero by rounding, and 102 of these 300 poses had no branch. Every branch
+/// reaches the pose; the joint values are fixed there only to about √ε times the arm's leverage
+/// (2·10⁻⁵ at most here), so the nearest branch is held to 10⁻⁴. The same targets moved 10⁻⁹ of
+/// their distance toward axis 1, out of reach, get no wrong branch.
 #[test]
 fn a_wrist_centre_where_the_shoulders_meet_keeps_its_branches() {
     let puma = RobotSpec::from_toml_file(concat!(

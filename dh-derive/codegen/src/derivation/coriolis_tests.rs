@@ -88,12 +88,11 @@ fn chain(n: usize) -> RobotSpec {
     RobotSpec::from_toml_str(&text).unwrap()
 }
 
-/// Up to `CHRISTOFFEL_MAX_JOINTS` the Coriolis matrix is first derived as the Christoffel
-/// form, the recursive construction, the torques' Jacobian and the symbols of one triangle
-/// its alternatives, and inverse
-/// dynamics is also assembled from `C`; past it the recursive construction is the only
-/// derivation of `C` and inverse dynamics has no alternative. (The ids are hash-consed: deriving a form again gives the
-/// same ones.)
+/// Up to `CHRISTOFFEL_MAX_JOINTS` the Coriolis matrix is first derived as the Christoffel form, the
+/// recursive construction, the torques' Jacobian and the symbols of one triangle its alternatives,
+/// and inverse dynamics is also assembled from `C`; past it the recursive construction is the only
+/// derivation of `C` and inverse dynamics has no alternative. (The ids are hash-consed: deriving a
+/// form again gives the same ones.)
 #[test]
 fn long_chains_derive_only_the_recursive_coriolis_matrix() {
     for n in [CHRISTOFFEL_MAX_JOINTS, CHRISTOFFEL_MAX_JOINTS + 1] {

@@ -130,11 +130,11 @@ pub(super) fn regroup(joints: &[Joint]) -> Vec<Joint> {
 /// book list them: the inertia about the frame's origin, the first moment `m c`, the mass.
 pub const INERTIAL_NAMES: [&str; 10] = ["XX", "XY", "XZ", "YY", "YZ", "ZZ", "MX", "MY", "MZ", "M"];
 
-/// `joint` with the ten inertial parameters `link` of its link, given about the link frame's
-/// origin in link-frame axes (the layout of `dh_model::parameters`), moved into the joint
-/// frame: the link frame is `E = Tx(a) Rx(α)` from it, so `h_J = R h + m t` and
-/// `I_J = R I Rᵀ − (h' tᵀ + t h'ᵀ) + 2 (t·h') 1 − m (t tᵀ − |t|² 1)` with `h' = R h`, `t = (a, 0, 0)`.
-/// Linear in the parameters, as the regressor's columns need.
+/// `joint` with the ten inertial parameters `link` of its link, given about the link frame's origin
+/// in link-frame axes (the layout of `dh_model::parameters`), moved into the joint frame: the link
+/// frame is `E = Tx(a) Rx(α)` from it, so `h_J = R h + m t` and
+/// `I_J = R I Rᵀ − (h' tᵀ + t h'ᵀ) + 2 (t·h') 1 − m (t tᵀ − |t|² 1)` with `h' = R h`,
+/// `t = (a, 0, 0)`. Linear in the parameters, as the regressor's columns need.
 pub(super) fn with_link_parameters(joint: &Joint, link: &[f64; 10]) -> Joint {
     let rx = rot_x(joint.tool_cos_alpha, joint.tool_sin_alpha);
     let p = link;

@@ -9,9 +9,9 @@ impl Graph {
     /// into the sum that uses it and like terms collected again: `a x + (b x + y)` becomes
     /// `(a + b) x + y`. Returns the graph and the outputs' ids in it.
     ///
-    /// Merging a sum used once, with coefficient ±1, costs no operation (its additions move
-    /// into its user), so the pass only ever removes work. It is done per function, because what is used once depends
-    /// on which outputs are emitted together.
+    /// Merging a sum used once, with coefficient ±1, costs no operation (its additions move into
+    /// its user), so the pass only ever removes work. It is done per function, because what is used
+    /// once depends on which outputs are emitted together.
     pub fn compact(&self, outputs: &[Id]) -> (Graph, Vec<Id>) {
         let nodes = self.reachable(outputs);
         let mut uses = self.users(&nodes);

@@ -346,11 +346,11 @@ fn the_rate_is_the_partials_times_the_velocities() {
 }
 
 /// The paper's 2R mass-matrix pattern: `h = a c + b s` used as `0.2 h + k`, `0.4 h + k'` and
-/// `0.2 h + z`. No one number scales every use, but with `mixed` the sum takes `0.2` (two
-/// uses spared, none given a multiplication): `h' + k`, `2 h' + k'`, `h' + z`, 3
-/// multiplications where 5 were, the values unchanged. A use as it is (an output, a square root's operand)
-/// keeps `h` whole, and so does a magnitude that would give more uses a multiplication than
-/// it spares (`0.2 h`, `h + 1`, `h + 2`).
+/// `0.2 h + z`. No one number scales every use, but with `mixed` the sum takes `0.2` (two uses
+/// spared, none given a multiplication): `h' + k`, `2 h' + k'`, `h' + z`, 3 multiplications where
+/// 5 were, the values unchanged. A use as it is (an output, a square root's operand) keeps `h`
+/// whole, and so does a magnitude that would give more uses a multiplication than it spares
+/// (`0.2 h`, `h + 1`, `h + 2`).
 #[test]
 fn a_sum_takes_the_number_most_of_its_uses_share() {
     use crate::emit::count_nodes;

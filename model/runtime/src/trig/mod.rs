@@ -30,13 +30,14 @@
 //! without end should have their angles reduced to `(-π, π]` by the caller.
 //!
 //! The kernel uses only IEEE-754 additions, multiplications, fused multiply–adds and bit
-//! operations. A multiply–add is fused where the build targets x86-64 processors with AVX2 and
-//! FMA (`-C target-cpu=native` on most since 2013), and in the instances of generated code that
-//! [`dispatch`](crate::__private::dispatch) runs on such processors: one rounding instead of two, and a shorter chain
-//! of dependent operations, which matters because every generated function waits for its sines
-//! before anything else. Elsewhere it is a multiplication and an addition. The SIMD lanes run
-//! the same operations in the same order as the scalar kernel, so every lane gives the scalar
-//! kernel's bits (fused or not), and the unfused kernel gives the same bits on every platform.
+//! operations. A multiply–add is fused where the build targets x86-64 processors with AVX2 and FMA
+//! (`-C target-cpu=native` on most since 2013), and in the instances of generated code that
+//! [`dispatch`](crate::__private::dispatch) runs on such processors: one rounding instead of two,
+//! and a shorter chain of dependent operations, which matters because every generated function
+//! waits for its sines before anything else. Elsewhere it is a multiplication and an addition. The
+//! SIMD lanes run the same operations in the same order as the scalar kernel, so every lane gives
+//! the scalar kernel's bits (fused or not), and the unfused kernel gives the same bits on every
+//! platform.
 
 use crate::same_type::as_same;
 
@@ -79,10 +80,11 @@ pub(crate) fn sin_cos_f64<const K: usize>(angles: [f64; K]) -> [(f64, f64); K] {
 
 /// [`sin_cos`], with fused multiply–adds in the kernel where `F` and the processor has AVX2 and
 /// FMA: known at build time, or detected at run time with `std`. Asked to fuse on a processor
-/// without them (which [`dispatch`](crate::__private::dispatch) never does: only code that makes `Value<f64, true>`
-/// itself can), it runs the unfused kernel out of line. So the instance that `dispatch` runs
-/// carries one kernel inlined, not a second for a case it never meets: inlined, that second
-/// kernel made small functions much slower (`docs/performance.md`, "Run-time dispatch").
+/// without them (which [`dispatch`](crate::__private::dispatch) never does: only code that makes
+/// `Value<f64, true>` itself can), it runs the unfused kernel out of line. So the instance that
+/// `dispatch` runs carries one kernel inlined, not a second for a case it never meets: inlined,
+/// that second kernel made small functions much slower (`docs/performance.md`, "Run-time
+/// dispatch").
 #[inline(always)]
 pub(crate) fn sin_cos_with<T: RealField + Copy, const K: usize, const F: bool>(
     angles: [T; K],

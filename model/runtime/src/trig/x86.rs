@@ -1,9 +1,10 @@
 //! The kernel on x86-64's SIMD lanes: two in SSE2 (the baseline), four in AVX2. Each lane runs
 //! the scalar kernel's operations in its order, so it gives the scalar kernel's bits.
 
-/// The body of [`kernel`](crate::trig::kernel::kernel) over a SIMD vector, written once for SSE2 (two lanes) and AVX2 (four).
-/// The names it uses are imported at each use under the same aliases; the operations are those
-/// of the scalar kernel, one for one, so every lane gives the scalar kernel's bits.
+/// The body of [`kernel`](crate::trig::kernel::kernel) over a SIMD vector, written once for SSE2
+/// (two lanes) and AVX2 (four). The names it uses are imported at each use under the same aliases;
+/// the operations are those of the scalar kernel, one for one, so every lane gives the scalar
+/// kernel's bits.
 macro_rules! simd_kernel {
     () => {
         /// [`crate::trig::kernel::kernel`] on every lane of `x`.
