@@ -385,10 +385,11 @@ fn part_across(g: &mut Graph, h: [f64; 3], x: V3) -> V3 {
 }
 
 /// `√(a² + b² − c²)` (NaN where `c² > a² + b²`), the square root in the two solutions of
-/// `a cos θ + b sin θ = c`: each solution's `b cos θ − a sin θ` is `β` times it.
-fn linear_root(g: &mut Graph, a: Id, b: Id, c: Id) -> Id {
+/// `a cos θ + b sin θ = c` (each solution's `b cos θ − a sin θ` is `β` times it), and the
+/// square under it.
+fn linear_root(g: &mut Graph, a: Id, b: Id, c: Id) -> (Id, Id) {
     let (_, disc) = square_under_root(g, a, b, c);
-    g.sqrt(disc)
+    (g.sqrt(disc), disc)
 }
 
 /// `(a² + b², a² + b² − c²)`: the square the roots of `a cos θ + b sin θ = c` take, with the
@@ -830,13 +831,13 @@ fn three_parallel(g: &mut Graph, zero: &Zero, w: [f64; 3], choice: &Choice) -> D
         let ca = g.constant(dot(perpendicular(h5, h6), h2));
         let cb = g.constant(dot(cross(h5, h6), h2));
         let cc = add_const(g, d5, -k56);
-        let root = if k56 == 0.0 && dot(h5, h2) == 0.0 && dot(h5, h6) == 0.0 {
+        let (root, root2) = if k56 == 0.0 && dot(h5, h2) == 0.0 && dot(h5, h6) == 0.0 {
             // The common wrist (h5 across h2 and h6): a² + b² = 1 and c = (R_g h6)·(R1 h2), so
             // √(1 − c²) is the length of (R_g h6) × (R1 h2), which keeps its digits where it
             // is small (joint 5 near its singularity) instead of cancelling to √ε.
             let across = g.cross(h6_moved, h2_moved);
             let across2 = length2(g, across);
-            g.sqrt(across2)
+            (g.sqrt(across2), across2)
         } else {
             linear_root(g, ca, cb, cc)
         };
@@ -859,7 +860,7 @@ fn three_parallel(g: &mut Graph, zero: &Zero, w: [f64; 3], choice: &Choice) -> D
             // is all rounding; near it, its rounding can leave joints 2 and 3 just out of
             // reach: the pair leans toward a turn that leaves them a point they reach
             // ([`Lean`]).
-            let (x, y) = lean.apply(g, &toward, root, pair);
+            let (x, y) = lean.apply(g, &toward, (root, root2), pair);
             let (t234, _) = turn_of_pair(g, h2, (x, y));
             // R6 e = R5ᵀ R234ᵀ R1ᵀ R_g e for the direction e of h5 × h6, across h6.
             let [e6, _] = across_last(h5, h6);
@@ -1039,8 +1040,15 @@ impl Lean {
         }
     }
 
-    /// The pair `(x, y)` leaned, with `root` = `|sin q₅|` (or a multiple).
-    fn apply(&self, g: &mut Graph, toward: &Toward, root: Id, (x, y): (Id, Id)) -> (Id, Id) {
+    /// The pair `(x, y)` leaned, with `root` = `|sin q₅|` (or a multiple) and `root2` the
+    /// square it is the root of.
+    fn apply(
+        &self,
+        g: &mut Graph,
+        toward: &Toward,
+        (root, root2): (Id, Id),
+        (x, y): (Id, Id),
+    ) -> (Id, Id) {
         // The lean on the pair's side of β = 0.
         let (zx, zy) = toward.zero;
         let side = {
@@ -1067,8 +1075,7 @@ impl Lean {
         };
         // The pull, ½ PULL ε |sin q₅| (1 + sign(PULL_BELOW² − sin² q₅)), per unit.
         let pulled = {
-            let r2 = g.mul(root, root);
-            let r2 = g.neg(r2);
+            let r2 = g.neg(root2);
             let below = add_const(g, r2, PULL_BELOW * PULL_BELOW);
             let below = g.sign(below);
             let below = add_const(g, below, 1.0);
