@@ -8,7 +8,7 @@
 //! oscillation scaled to a share (25 to 100%, itself a variable) of the largest amplitude its
 //! bounds allow, and placed within the joint's range (a variable again). The cost is the
 //! logarithm of the condition number of the base regressor stacked over `samples` instants
-//! of a period; a (1+1) evolution strategy with Rechenberg's one-fifth success rule
+//! of a period; the covariance matrix adaptation evolution strategy ([`super::search`])
 //! minimises it from the best of several random trajectories. The random trajectories' median
 //! condition number is reported beside the optimised one, for comparison.
 
@@ -17,6 +17,7 @@ use std::io::Write;
 use faer::Mat;
 
 use super::fourier::Fourier;
+use super::search;
 use super::simulate::Gaussian;
 use super::{Identifiable, IdentificationError};
 
@@ -77,6 +78,13 @@ pub struct Excitation {
     /// Cost evaluations spent.
     pub evaluations: usize,
 }
+
+/// The search's first steps, in the variables' units (the random points are drawn with a
+/// standard deviation of one). On the Puma 560 with its motors, 3000 evaluations, seeds 1–3,
+/// steps of 0.1, 0.3, 0.6 and 1 ended at condition numbers 37–46, 38–42, 37–39 and 39–42 in
+/// a first version of the search, 37.6–41.9 for 0.6 in this one: the seed moves them as much
+/// as the step.
+const SEARCH_STEP: f64 = 0.6;
 
 /// Instants per period at which the bounds are enforced while searching (per harmonic).
 const BOUND_CHECKS_PER_HARMONIC: usize = 40;
@@ -241,23 +249,10 @@ pub fn excite(
     }
     random.sort_by(f64::total_cmp);
     let random_condition_number = random[random.len() / 2];
-    let mut step = 0.3;
-    let mut spent = random.len();
-    while spent < settings.evaluations {
-        let candidate: Vec<f64> = best.iter().map(|x| x + step * gaussian.sample()).collect();
-        let c = cost(&candidate);
-        spent += 1;
-        if c < best_cost {
-            (best, best_cost) = (candidate, c);
-            step *= (1.0f64 / 3.0).exp();
-        } else {
-            step *= (-1.0f64 / 12.0).exp();
-        }
-        // A collapsed step restarts the search around the best point.
-        if step < 1e-3 {
-            step = 0.3;
-        }
-    }
+    let budget = settings.evaluations.saturating_sub(random.len());
+    let found = search::minimise(cost, &best, best_cost, SEARCH_STEP, budget, &mut gaussian);
+    let spent = random.len() + found.evaluations;
+    let best = found.point;
     // The bounds, enforced on a fine grid for the result.
     let result = trajectory(&best, bounds, settings.period, k, 2000 * k);
     Ok(Excitation {
