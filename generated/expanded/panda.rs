@@ -2969,7 +2969,7 @@ impl ::dh_model::Robot<7> for Panda {
             || body::<Real, true>(q),
         )
     }
-    /// Straight-line code: 424 additions, 629 multiplications, 0 divisions, 0 square roots, 12 sines and cosines.
+    /// Straight-line code: 136 additions, 191 multiplications, 0 divisions, 0 square roots, 12 sines and cosines.
     #[inline]
     fn jacobian_drift<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -2998,12 +2998,11 @@ impl ::dh_model::Robot<7> for Panda {
             let qd5: Value<Real, F> = Value(qd[4]);
             let qd6: Value<Real, F> = Value(qd[5]);
             let qd7: Value<Real, F> = Value(qd[6]);
-            let k0: Value<Real, F> = Value::constant(0.316);
-            let k1: Value<Real, F> = Value::constant(0.0825);
-            let k2: Value<Real, F> = Value::constant(0.333);
+            let k0: Value<Real, F> = Value::constant(0.088);
+            let k1: Value<Real, F> = Value::constant(0.107);
+            let k2: Value<Real, F> = Value::constant(0.0825);
             let k3: Value<Real, F> = Value::constant(0.384);
-            let k4: Value<Real, F> = Value::constant(0.088);
-            let k5: Value<Real, F> = Value::constant(0.107);
+            let k4: Value<Real, F> = Value::constant(0.316);
             let [(s1, c1), (s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::__private::sin_cos([
                 q1,
                 q2,
@@ -3022,261 +3021,104 @@ impl ::dh_model::Robot<7> for Panda {
             let x8 = s3 * x3 - c1 * c3;
             let x9 = c3 * s2;
             let x10 = s2 * s3;
-            let x11 = k0 * x2 + k1 * x5;
-            let x12 = k0 * x4 + k1 * x7;
-            let x13 = k0 * c2 + k2 - k1 * x9;
-            let x14 = s4 * x2 + c4 * x5;
-            let x15 = s4 * x5 - c4 * x2;
-            let x16 = s4 * x4 + c4 * x7;
-            let x17 = s4 * x7 - c4 * x4;
-            let x18 = c4 * x9 - c2 * s4;
-            let x19 = c2 * c4 + s4 * x9;
-            let x20 = x11 - k1 * x14 - k3 * x15;
-            let x21 = x12 - k1 * x16 - k3 * x17;
-            let x22 = x13 + k1 * x18 + k3 * x19;
-            let x23 = c5 * x14 - s5 * x6;
-            let x24 = c5 * x6 + s5 * x14;
-            let x25 = c5 * x16 - s5 * x8;
-            let x26 = c5 * x8 + s5 * x16;
-            let x27 = c5 * x18 - s5 * x10;
-            let x28 = c5 * x10 + s5 * x18;
-            let x29 = c6 * x23 - s6 * x15;
-            let x30 = c6 * x15 + s6 * x23;
-            let x31 = c6 * x25 - s6 * x17;
-            let x32 = c6 * x17 + s6 * x25;
-            let x33 = c6 * x27 - s6 * x19;
-            let x34 = c6 * x19 + s6 * x27;
-            let x35 = x20 + k4 * x29 + k5 * x30;
-            let x36 = x21 + k4 * x31 + k5 * x32;
-            let x37 = x22 - k4 * x33 - k5 * x34;
-            let x38 = x37 - k2;
-            let x39 = k0 * x2 - x35;
-            let x40 = k0 * x4 - x36;
-            let x41 = k0 * c2 + k2 - x37;
-            let x42 = x11 - x35;
-            let x43 = x12 - x36;
-            let x44 = x13 - x37;
-            let x45 = x20 - x35;
-            let x46 = x21 - x36;
-            let x47 = x22 - x37;
-            let x48 = c3 * x4;
-            let x49 = k0 * x3 - k1 * x48;
-            let x50 = c4 * x48 - s4 * x3;
-            let x51 = c4 * x3 + s4 * x48;
-            let x52 = x49 + k1 * x50 + k3 * x51;
-            let x53 = s3 * x4;
-            let x54 = c5 * x50 - s5 * x53;
-            let x55 = c6 * x51 + s6 * x54;
-            let x56 = x52 - k4 * (c6 * x54 - s6 * x51) - k5 * x55;
-            let x57 = c2 * c3;
-            let x58 = k0 * s2 + k1 * x57;
-            let x59 = s2 * s4 + c4 * x57;
-            let x60 = s4 * x57 - c4 * s2;
-            let x61 = x58 - k1 * x59 - k3 * x60;
-            let x62 = c2 * s3;
-            let x63 = c5 * x59 - s5 * x62;
-            let x64 = c6 * x60 + s6 * x63;
-            let x65 = x61 + k4 * (c6 * x63 - s6 * x60) + k5 * x64;
-            let x66 = k0 * s2 - x65;
-            let x67 = k0 * x3 - x56;
-            let x68 = x58 - x65;
-            let x69 = x49 - x56;
-            let x70 = x61 - x65;
-            let x71 = x52 - x56;
-            let x72 = c5 * x53 + s5 * x50;
-            let x73 = c5 * x62 + s5 * x59;
-            let x74 = c4 * x8;
-            let x75 = s4 * x8;
-            let x76 = k3 * x75 - k1 * (x8 - x74);
-            let x77 = s5 * x7 + c5 * x74;
-            let x78 = c6 * x75 + s6 * x77;
-            let x79 = x76 - k4 * (c6 * x77 - s6 * x75) - k5 * x78;
-            let x80 = c4 * x10;
-            let x81 = s4 * x10;
-            let x82 = k3 * x81 - k1 * (x10 - x80);
-            let x83 = s5 * x9 + c5 * x80;
-            let x84 = c6 * x81 + s6 * x83;
-            let x85 = x82 - k4 * (c6 * x83 - s6 * x81) - k5 * x84;
-            let x86 = k1 * x10 + x85;
-            let x87 = k1 * x8 + x79;
-            let x88 = x82 - x85;
-            let x89 = x76 - x79;
-            let x90 = s5 * x74 - c5 * x7;
-            let x91 = s5 * x80 - c5 * x9;
-            let x92 = k3 * x16 - k1 * x17;
-            let x93 = c5 * x17;
-            let x94 = s6 * x93 - c6 * x16;
-            let x95 = x92 + k4 * (s6 * x16 + c6 * x93) + k5 * x94;
-            let x96 = k3 * x18 - k1 * x19;
-            let x97 = c5 * x19;
-            let x98 = s6 * x97 - c6 * x18;
-            let x99 = x96 + k4 * (s6 * x18 + c6 * x97) + k5 * x98;
-            let x100 = x96 - x99;
-            let x101 = x92 - x95;
-            let x102 = s5 * x17;
-            let x103 = s5 * x19;
-            let x104 = k4 * c6 + k5 * s6;
-            let x105 = x104 * x26;
-            let x106 = x104 * x28;
-            let x107 = k5 * x31 - k4 * x32;
-            let x108 = k5 * x33 - k4 * x34;
-            let x109 = c3 * x2;
-            let x110 = k0 * x1 - k1 * x109;
-            let x111 = c4 * x109 - s4 * x1;
-            let x112 = c4 * x1 + s4 * x109;
-            let x113 = x110 + k1 * x111 + k3 * x112;
-            let x114 = s3 * x2;
-            let x115 = c5 * x111 - s5 * x114;
-            let x116 = c6 * x112 + s6 * x115;
-            let x117 = x113 - k4 * (c6 * x115 - s6 * x112) - k5 * x116;
-            let x118 = k0 * x1 - x117;
-            let x119 = x110 - x117;
-            let x120 = x113 - x117;
-            let x121 = c5 * x114 + s5 * x111;
-            let x122 = c4 * x6;
-            let x123 = s4 * x6;
-            let x124 = k3 * x123 - k1 * (x6 - x122);
-            let x125 = s5 * x5 + c5 * x122;
-            let x126 = c6 * x123 + s6 * x125;
-            let x127 = x124 - k4 * (c6 * x125 - s6 * x123) - k5 * x126;
-            let x128 = k1 * x6 + x127;
-            let x129 = x124 - x127;
-            let x130 = s5 * x122 - c5 * x5;
-            let x131 = k3 * x14 - k1 * x15;
-            let x132 = c5 * x15;
-            let x133 = s6 * x132 - c6 * x14;
-            let x134 = x131 + k4 * (s6 * x14 + c6 * x132) + k5 * x133;
-            let x135 = x131 - x134;
-            let x136 = s5 * x15;
-            let x137 = x104 * x24;
-            let x138 = k5 * x29 - k4 * x30;
+            let x11 = s4 * x2 + c4 * x5;
+            let x12 = s4 * x5 - c4 * x2;
+            let x13 = s4 * x4 + c4 * x7;
+            let x14 = s4 * x7 - c4 * x4;
+            let x15 = c4 * x9 - c2 * s4;
+            let x16 = c2 * c4 + s4 * x9;
+            let x17 = c5 * x11 - s5 * x6;
+            let x18 = c5 * x6 + s5 * x11;
+            let x19 = c5 * x13 - s5 * x8;
+            let x20 = c5 * x8 + s5 * x13;
+            let x21 = c5 * x15 - s5 * x10;
+            let x22 = c5 * x10 + s5 * x15;
+            let x23 = c6 * x12 + s6 * x17;
+            let x24 = c6 * x14 + s6 * x19;
+            let x25 = c6 * x16 + s6 * x21;
+            let x26 = k0 * (c6 * x17 - s6 * x12) + k1 * x23;
+            let x27 = k0 * (c6 * x19 - s6 * x14) + k1 * x24;
+            let x28 = k0 * (c6 * x21 - s6 * x16) + k1 * x25;
+            let x29 = qd1 * qd1;
+            let x30 = qd2 * s1;
+            let x31 = qd2 * c1;
+            let x32 = qd2 * (qd1 * c1);
+            let x33 = qd2 * (qd1 * s1);
+            let x34 = (x30 * x30).value();
+            let x35 = (x31 * x31).value();
+            let x36 = x30 * x31;
+            let x37 = qd1 * x30;
+            let x38 = qd1 * x31;
+            let x39 = qd3 * (x4 * x30 + x2 * x31);
+            let x40 = x30 - qd3 * x2;
+            let x41 = x31 + qd3 * x4;
+            let x42 = qd1 + qd3 * c2;
+            let x43 = x32 - qd3 * (c2 * x31 - qd1 * x4);
+            let x44 = x33 - qd3 * (qd1 * x2 + c2 * x30);
+            let x45 = (x40 * x40).value();
+            let x46 = (x41 * x41).value();
+            let x47 = (x42 * x42).value();
+            let x48 = (x40 * x41).value();
+            let x49 = (x42 * x40).value();
+            let x50 = (x42 * x41).value();
+            let x51 = qd4 * x6 - x40;
+            let x52 = x41 + qd4 * x8;
+            let x53 = qd4 * x10 - x42;
+            let x54 = x43 + qd4 * (x10 * x41 + x42 * x8);
+            let x55 = x44 - qd4 * (x42 * x6 - x10 * x40);
+            let x56 = x39 + qd4 * (x8 * x40 + x6 * x41);
+            let x57 = (x51 * x51).value();
+            let x58 = (x52 * x52).value();
+            let x59 = (x53 * x53).value();
+            let x60 = (x51 * x52).value();
+            let x61 = (x53 * x51).value();
+            let x62 = (x53 * x52).value();
+            let x63 = k2 * x11 + k3 * x12;
+            let x64 = k2 * x13 + k3 * x14;
+            let x65 = k2 * x15 + k3 * x16;
+            let x66 = qd5 * x12 - x51;
+            let x67 = qd5 * x14 - x52;
+            let x68 = qd5 * x16 - x53;
+            let x69 = qd6 * x18 - x66;
+            let x70 = qd6 * x20 - x67;
+            let x71 = qd6 * x22 - x68;
+            let x72 = x54 - qd5 * (x16 * x52 - x53 * x14)
+                - qd6 * (x22 * x67 - x68 * x20);
+            let x73 = x55 - qd5 * (x53 * x12 - x16 * x51)
+                - qd6 * (x68 * x18 - x22 * x66);
+            let x74 = x56 + qd5 * (x14 * x51 - x12 * x52)
+                + qd6 * (x20 * x66 - x18 * x67);
+            let x75 = (x69 * x69).value();
+            let x76 = (x70 * x70).value();
+            let x77 = (x71 * x71).value();
+            let x78 = (x69 * x70).value();
+            let x79 = (x71 * x69).value();
+            let x80 = (x71 * x70).value();
             ::dh_model::nalgebra::SVector::<
                 Real,
                 6,
             >::from_column_slice(
                 &[
-                    (qd5
-                        * (qd2 * (c1 * x106) + qd1 * x105 + qd3 * (x4 * x106 + c2 * x105)
-                            + qd4 * (x8 * x106 - x10 * x105)
-                            - qd5 * (x17 * x106 - x19 * x105)
-                            - qd6 * (x28 * x105 - x106 * x26 + x25 * x47 + x27 * x46))
-                        + qd4
-                            * (qd2 * (c1 * x99) + qd1 * x95 + qd3 * (x4 * x99 + c2 * x95)
-                                + qd4 * (x8 * x99 - x10 * x95)
-                                + qd5 * (x17 * x100 + x16 * x47 - x19 * x101 + x18 * x46)
-                                + qd6 * (x102 * x47 - x26 * x100 + x28 * x101 + x103 * x46))
-                        - qd6
-                            * (qd2 * (c1 * x108) + qd1 * x107
-                                + qd3 * (x4 * x108 + c2 * x107)
-                                + qd4 * (x8 * x108 - x10 * x107)
-                                + qd6 * (x26 * x108 - x28 * x107)
-                                - qd5 * (x17 * x108 - x19 * x107))
-                        - qd3
-                            * (qd2 * (c1 * x85) + qd1 * x79 + qd3 * (x4 * x85 + c2 * x79)
-                                + qd4 * (x8 * x86 + x7 * x44 - x10 * x87 + x9 * x43)
-                                + qd5 * (x17 * x88 + x75 * x47 - x19 * x89 + x81 * x46)
-                                - qd6 * (x26 * x88 + x90 * x47 - x28 * x89 + x91 * x46))
-                        - qd1
-                            * (qd1 * x35 + qd2 * (s1 * x38)
-                                + qd4 * (x6 * x44 + x10 * x42)
-                                + qd6 * (x24 * x47 + x28 * x45)
-                                - qd3 * (c2 * x39 - x2 * x41)
-                                - qd5 * (x15 * x47 + x19 * x45))
-                        - qd2
-                            * (qd1 * x56 + qd2 * (c1 * x65)
-                                + qd3 * (x3 * x41 - x4 * x66 - c2 * x67 + s2 * x40)
-                                + qd5 * (x51 * x47 + x17 * x70 - x19 * x71 - x60 * x46)
-                                - qd4 * (x53 * x44 + x8 * x68 - x10 * x69 - x62 * x43)
-                                - qd6 * (x72 * x47 + x26 * x70 - x28 * x71 - x73 * x46)))
+                    ((x59 + x58) * x63
+                        - k4 * (x4 * x36 + x2 * (x29 + x35) + c2 * (x33 + x37))
+                        - k2 * (x5 * (x47 + x46) - x7 * (x39 - x48) - x9 * (x49 + x44))
+                        - x64 * (x60 + x56) - x65 * (x61 + x55) - x26 * (x77 + x76)
+                        + x27 * (x78 + x74) + x28 * (x79 + x73))
                         .get(),
-                    (qd6
-                        * (qd1 * x138 - qd2 * (s1 * x108) + qd3 * (x2 * x108 + c2 * x138)
-                            + qd5 * (x19 * x138 - x15 * x108)
-                            - qd4 * (x10 * x138 - x6 * x108)
-                            - qd6 * (x28 * x138 - x24 * x108))
-                        - qd5
-                            * (qd1 * x137 - qd2 * (s1 * x106)
-                                + qd3 * (x2 * x106 + c2 * x137)
-                                + qd5 * (x19 * x137 - x15 * x106)
-                                - qd4 * (x10 * x137 - x6 * x106)
-                                - qd6 * (x28 * x137 - x106 * x24 + x23 * x47 + x27 * x45))
-                        - qd4
-                            * (qd1 * x134 - qd2 * (s1 * x99)
-                                + qd3 * (x2 * x99 + c2 * x134)
-                                - qd4 * (x10 * x134 - x6 * x99)
-                                + qd5 * (x15 * x100 + x14 * x47 - x19 * x135 + x18 * x45)
-                                + qd6 * (x136 * x47 - x24 * x100 + x28 * x135 + x103 * x45))
-                        + qd3
-                            * (qd1 * x127 - qd2 * (s1 * x85)
-                                + qd3 * (x2 * x85 + c2 * x127)
-                                + qd4 * (x6 * x86 + x5 * x44 - x10 * x128 + x9 * x42)
-                                + qd5 * (x15 * x88 + x123 * x47 - x19 * x129 + x81 * x45)
-                                - qd6 * (x24 * x88 + x130 * x47 - x28 * x129 + x91 * x45))
-                        + qd2
-                            * (qd1 * x117 - qd2 * (s1 * x65)
-                                + qd3 * (x1 * x41 - x2 * x66 - c2 * x118 + s2 * x39)
-                                + qd4 * (-x114 * x44 - x6 * x68 + x10 * x119 + x62 * x42)
-                                + qd6 * (-x121 * x47 - x24 * x70 + x28 * x120 + x73 * x45)
-                                - qd5 * (-x112 * x47 - x15 * x70 + x19 * x120 + x60 * x45))
-                        - qd1
-                            * (qd1 * x36 - qd2 * (c1 * x38) + qd3 * (x4 * x41 - c2 * x40)
-                                + qd4 * (x8 * x44 + x10 * x43)
-                                + qd6 * (x26 * x47 + x28 * x46)
-                                - qd5 * (x17 * x47 + x19 * x46)))
+                    ((x59 + x57) * x64
+                        - k4 * (x2 * x36 + x4 * (x29 + x34) - c2 * (x32 + x38))
+                        + x63 * (x56 - x60) + x65 * (x54 - x62)
+                        - k2 * (x5 * (x39 + x48) + x7 * (x47 + x45) + x9 * (x50 + x43))
+                        - x27 * (x77 + x75) - x26 * (x74 - x78) - x28 * (x72 - x80))
                         .get(),
-                    (qd5
-                        * (qd2 * (s1 * x105 + c1 * x137)
-                            + qd5 * (x15 * x105 - x17 * x137)
-                            - qd3 * (x2 * x105 - x4 * x137)
-                            - qd4 * (x6 * x105 - x8 * x137)
-                            - qd6 * (x24 * x105 - x26 * x137 + x23 * x46 - x25 * x45))
-                        - qd6
-                            * (qd2 * (s1 * x107 + c1 * x138)
-                                + qd5 * (x15 * x107 - x17 * x138)
-                                - qd3 * (x2 * x107 - x4 * x138)
-                                - qd4 * (x6 * x107 - x8 * x138)
-                                - qd6 * (x24 * x107 - x26 * x138))
-                        + qd4
-                            * (qd2 * (s1 * x95 + c1 * x134)
-                                - qd3 * (x2 * x95 - x4 * x134)
-                                - qd4 * (x6 * x95 - x8 * x134)
-                                + qd5 * (x17 * x135 - x15 * x101 + x14 * x46 - x16 * x45)
-                                + qd6 * (x24 * x101 - x26 * x135 + x136 * x46 - x102 * x45))
-                        - qd3
-                            * (qd2 * (s1 * x79 + c1 * x127)
-                                - qd3 * (x2 * x79 - x4 * x127)
-                                + qd4 * (x8 * x128 - x6 * x87 + x5 * x43 - x7 * x42)
-                                + qd5 * (x17 * x129 - x15 * x89 + x123 * x46 - x75 * x45)
-                                - qd6 * (x26 * x129 - x24 * x89 + x130 * x46 - x90 * x45))
-                        - qd2
-                            * (qd2 * (s1 * x56 + c1 * x117)
-                                + qd3 * (x2 * x67 - x4 * x118 + x1 * x40 - x3 * x39)
-                                + qd5 * (x17 * x120 - x15 * x71 + x112 * x46 - x51 * x45)
-                                - qd4 * (x8 * x119 - x6 * x69 + x114 * x43 - x53 * x42)
-                                - qd6 * (x26 * x120 - x24 * x71 + x121 * x46 - x72 * x45)))
+                    (k4 * (x2 * (x33 - x37) - x4 * (x32 - x38) - c2 * (x34 + x35))
+                        - x65 * (x57 + x58) + x64 * (x62 + x54) - x63 * (x55 - x61)
+                        + k2 * (x9 * (x45 + x46) + x5 * (x44 - x49) - x7 * (x43 - x50))
+                        + x28 * (x75 + x76) + x26 * (x73 - x79) - x27 * (x80 + x72))
                         .get(),
-                    (qd2 * (qd3 * x1 - qd4 * x114 + qd5 * x112 - qd6 * x121 - qd7 * x116)
-                        + qd3 * (qd4 * x5 + qd5 * x123 - qd6 * x130 - qd7 * x126)
-                        + qd5 * (qd6 * x23 - qd7 * (s6 * x24)) + qd6 * (qd7 * x29)
-                        - qd4 * (qd5 * x14 + qd6 * x136 + qd7 * x133)
-                        - qd1
-                            * (qd2 * c1 + qd3 * x4 + qd4 * x8 - qd5 * x17 + qd6 * x26
-                                + qd7 * x32))
-                        .get(),
-                    (qd2 * (qd3 * x3 - qd4 * x53 + qd5 * x51 - qd6 * x72 - qd7 * x55)
-                        + qd3 * (qd4 * x7 + qd5 * x75 - qd6 * x90 - qd7 * x78)
-                        + qd5 * (qd6 * x25 - qd7 * (s6 * x26)) + qd6 * (qd7 * x31)
-                        - qd4 * (qd5 * x16 + qd6 * x102 + qd7 * x94)
-                        - qd1
-                            * (qd2 * s1 - qd3 * x2 - qd4 * x6 + qd5 * x15 - qd6 * x24
-                                - qd7 * x30))
-                        .get(),
-                    (qd4 * (qd5 * x18 + qd6 * x103 + qd7 * x98)
-                        - qd3 * (qd4 * x9 + qd5 * x81 - qd6 * x91 - qd7 * x84)
-                        - qd5 * (qd6 * x27 - qd7 * (s6 * x28)) - qd6 * (qd7 * x33)
-                        - qd2
-                            * (qd3 * s2 + qd4 * x62 - qd5 * x60 + qd6 * x73 + qd7 * x64))
-                        .get(),
+                    (-x72 - qd7 * (x25 * x70 - x71 * x24)).get(),
+                    (-x73 - qd7 * (x71 * x23 - x25 * x69)).get(),
+                    (qd7 * (x24 * x69 - x23 * x70) - x74).get(),
                 ],
             )
         }

@@ -544,7 +544,7 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
             || body::<Real, true>(q),
         )
     }
-    /// Straight-line code: 9 additions, 16 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
+    /// Straight-line code: 4 additions, 10 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
     #[inline]
     fn jacobian_drift<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -564,22 +564,20 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
             let q2: Value<Real, F> = Value(q[1]);
             let qd1: Value<Real, F> = Value(qd[0]);
             let qd2: Value<Real, F> = Value(qd[1]);
-            let k0: Value<Real, F> = Value::constant(0.17526);
-            let k1: Value<Real, F> = Value::constant(0.2032);
+            let k0: Value<Real, F> = Value::constant(0.2032);
+            let k1: Value<Real, F> = Value::constant(0.17526);
             let x1 = q1 + q2;
             let [(s1, c1), (s12, c12)] = ::dh_model::__private::sin_cos([q1, x1]);
-            let x2 = k0 * c12;
-            let x3 = qd2 * s12;
-            let x4 = qd2 * x2;
+            let x2 = qd1 * qd1;
+            let x3 = qd1 + qd2;
+            let x4 = x3 * x3;
             ::dh_model::nalgebra::SVector::<
                 Real,
                 6,
             >::from_column_slice(
                 &[
-                    (-qd2 * (x4 + qd1 * x2) - qd1 * (x4 + qd1 * (k1 * c1 + x2))).get(),
-                    (-k0 * (qd2 * (x3 + qd1 * s12))
-                        - qd1 * (k0 * x3 + qd1 * (k1 * s1 + k0 * s12)))
-                        .get(),
+                    (-k0 * (x2 * c1) - k1 * (x4 * c12)).get(),
+                    (-k0 * (x2 * s1) - k1 * (x4 * s12)).get(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),

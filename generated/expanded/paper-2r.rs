@@ -596,7 +596,7 @@ impl ::dh_model::Robot<2> for Paper2R {
             || body::<Real, true>(q),
         )
     }
-    /// Straight-line code: 9 additions, 16 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
+    /// Straight-line code: 4 additions, 10 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
     #[inline]
     fn jacobian_drift<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -616,22 +616,20 @@ impl ::dh_model::Robot<2> for Paper2R {
             let q2: Value<Real, F> = Value(q[1]);
             let qd1: Value<Real, F> = Value(qd[0]);
             let qd2: Value<Real, F> = Value(qd[1]);
-            let k0: Value<Real, F> = Value::constant(0.18);
-            let k1: Value<Real, F> = Value::constant(0.2);
+            let k0: Value<Real, F> = Value::constant(0.2);
+            let k1: Value<Real, F> = Value::constant(0.18);
             let x1 = q1 + q2;
             let [(s1, c1), (s12, c12)] = ::dh_model::__private::sin_cos([q1, x1]);
-            let x2 = k0 * c12;
-            let x3 = qd2 * s12;
-            let x4 = qd2 * x2;
+            let x2 = qd1 * qd1;
+            let x3 = qd1 + qd2;
+            let x4 = x3 * x3;
             ::dh_model::nalgebra::SVector::<
                 Real,
                 6,
             >::from_column_slice(
                 &[
-                    (-qd2 * (x4 + qd1 * x2) - qd1 * (x4 + qd1 * (k1 * c1 + x2))).get(),
-                    (-k0 * (qd2 * (x3 + qd1 * s12))
-                        - qd1 * (k0 * x3 + qd1 * (k1 * s1 + k0 * s12)))
-                        .get(),
+                    (-k0 * (x2 * c1) - k1 * (x4 * c12)).get(),
+                    (-k0 * (x2 * s1) - k1 * (x4 * s12)).get(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
@@ -695,32 +693,32 @@ impl ::dh_model::Robot<2> for Paper2R {
             let qd2: Value<Real, F> = Value(qd[1]);
             let qdd1: Value<Real, F> = Value(qdd[0]);
             let qdd2: Value<Real, F> = Value(qdd[1]);
-            let k0: Value<Real, F> = Value::constant(0.0007649600000000002);
-            let k1: Value<Real, F> = Value::constant(0.00301328);
-            let k2: Value<Real, F> = Value::constant(0.018760644000000003);
-            let k3: Value<Real, F> = Value::constant(0.0003824800000000001);
-            let k4: Value<Real, F> = Value::constant(0.073900692);
-            let k5: Value<Real, F> = Value::constant(0.009849338100000004);
-            let k6: Value<Real, F> = Value::constant(0.12366623340000002);
-            let k7: Value<Real, F> = Value::constant(3.9391340723697965);
-            let k8: Value<Real, F> = Value::constant(0.00150664);
+            let k0: Value<Real, F> = Value::constant(0.018760644000000003);
+            let k1: Value<Real, F> = Value::constant(0.0003824800000000001);
+            let k2: Value<Real, F> = Value::constant(0.073900692);
+            let k3: Value<Real, F> = Value::constant(0.009849338100000004);
+            let k4: Value<Real, F> = Value::constant(0.12366623340000002);
+            let k5: Value<Real, F> = Value::constant(3.9391340723697965);
+            let k6: Value<Real, F> = Value::constant(0.00150664);
+            let k7: Value<Real, F> = Value::constant(0.0007649600000000002);
+            let k8: Value<Real, F> = Value::constant(0.00301328);
             let [(s1, c1), (s2, c2)] = ::dh_model::__private::sin_cos([q1, q2]);
-            let x1 = k0 * c2 - k1 * s2;
-            let dtau_dqd11 = qd2 * x1;
-            let x2 = qd1 * x1;
-            let dtau_dqd12 = dtau_dqd11 + x2;
-            let x3 = k2 * s1 - k3 * (qd1 * qd1);
-            let x4 = k3 * qdd1 + k2 * c1;
-            let x5 = qd1 + qd2;
-            let x6 = qdd1 + qdd2;
-            let x7 = x5 * x5;
-            let x8 = k4 * (c2 * s1 + c1 * s2) - k2 * (c1 * c2 - s1 * s2);
-            let dtau_dq21 = -x8;
-            let dtau_dq11 = k5 * c1 - k6 * s1 - x8;
-            let dtau_dq22 = c2 * x4 - s2 * x3 - k7 * (c2 * x3 + s2 * x4);
-            let dtau_dq12 = (k3 * x6 - k8 * x7) * c2 - (k8 * x6 + k3 * x7) * s2
+            let x1 = k0 * s1 - k1 * (qd1 * qd1);
+            let x2 = k1 * qdd1 + k0 * c1;
+            let x3 = qd1 + qd2;
+            let x4 = qdd1 + qdd2;
+            let x5 = x3 * x3;
+            let x6 = k2 * (c2 * s1 + c1 * s2) - k0 * (c1 * c2 - s1 * s2);
+            let dtau_dq21 = -x6;
+            let dtau_dq11 = k3 * c1 - k4 * s1 - x6;
+            let dtau_dq22 = c2 * x2 - s2 * x1 - k5 * (c2 * x1 + s2 * x2);
+            let dtau_dq12 = (k1 * x4 - k6 * x5) * c2 - (k6 * x4 + k1 * x5) * s2
                 + dtau_dq22;
-            let dtau_dqd21 = -x2;
+            let x7 = k7 * c2 - k8 * s2;
+            let dtau_dqd12 = x3 * x7;
+            let x8 = qd1 * x7;
+            let dtau_dqd21 = -x8;
+            let dtau_dqd11 = dtau_dqd12 - x8;
             (
                 ::dh_model::nalgebra::SMatrix::<
                     Real,
@@ -752,7 +750,7 @@ impl ::dh_model::Robot<2> for Paper2R {
             || body::<Real, true>(q, qd, qdd),
         )
     }
-    /// Straight-line code: 38 additions, 65 multiplications, 5 divisions, 0 square roots, 4 sines and cosines.
+    /// Straight-line code: 39 additions, 63 multiplications, 5 divisions, 0 square roots, 4 sines and cosines.
     #[inline]
     fn forward_dynamics_derivatives<
         Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
@@ -808,9 +806,11 @@ impl ::dh_model::Robot<2> for Paper2R {
             let k15: Value<Real, F> = Value::constant(500000000000.0);
             let k16: Value<Real, F> = Value::constant(0.00160329233);
             let k17: Value<Real, F> = Value::constant(0.00000000000000160329233);
-            let k18: Value<Real, F> = Value::constant(0.2);
-            let k19: Value<Real, F> = Value::constant(0.4);
-            let k20: Value<Real, F> = Value::constant(1.0);
+            let k18: Value<Real, F> = Value::constant(0.0007649600000000002);
+            let k19: Value<Real, F> = Value::constant(0.00301328);
+            let k20: Value<Real, F> = Value::constant(0.2);
+            let k21: Value<Real, F> = Value::constant(0.4);
+            let k22: Value<Real, F> = Value::constant(1.0);
             let [(s1, c1), (s2, c2)] = ::dh_model::__private::sin_cos([q1, q2]);
             let x1 = k0 * c2 - k1 * s2;
             let x2 = k2 * c2 + k3 * s2;
@@ -818,44 +818,45 @@ impl ::dh_model::Robot<2> for Paper2R {
             if !(pivot1.get() > (x2 + k6).get()) {
                 return ::core::option::Option::None;
             }
-            let x3 = qd2 * x1;
-            let x4 = qd1 * x1;
-            let x5 = x3 + x4;
-            let x6 = c1 * s2;
-            let x7 = c1 * c2;
-            let x8 = k7 * s1 - k8 * (qd1 * qd1);
-            let x9 = qd1 + qd2;
-            let x10 = x9 * x9;
-            let x11 = k9 * x6 + k10 * (c2 * x8);
-            let x12 = k7 * x7 - s2 * x8;
-            let x13 = k10 * x12 + k11 * x11;
-            let x14 = x10 * c2;
-            let x15 = x10 * s2;
-            let x16 = tau1 - k12 * c1 - k13 * s1 + k14 * x15 - k8 * x14 - x13;
-            let x17 = (k15 * x2 + k16) / pivot1;
-            let pivot2 = -x17 * (pivot1 * x17) + k16;
+            let x3 = c1 * s2;
+            let x4 = c1 * c2;
+            let x5 = k7 * s1 - k8 * (qd1 * qd1);
+            let x6 = qd1 + qd2;
+            let x7 = x6 * x6;
+            let x8 = k9 * x3 + k10 * (c2 * x5);
+            let x9 = k7 * x4 - s2 * x5;
+            let x10 = k10 * x9 + k11 * x8;
+            let x11 = x7 * c2;
+            let x12 = x7 * s2;
+            let x13 = tau1 - k12 * c1 - k13 * s1 + k14 * x12 - k8 * x11 - x10;
+            let x14 = (k15 * x2 + k16) / pivot1;
+            let pivot2 = -x14 * (pivot1 * x14) + k16;
             if !(pivot2.get() > k17.get()) {
                 return ::core::option::Option::None;
             }
-            let x18 = (tau2 - x13 - x17 * x16) / pivot2;
-            let x19 = k9 * (c2 * s1 + x6) - k7 * (x7 - s1 * s2);
-            let x20 = k13 * c1 - k12 * s1 - x19;
-            let x21 = x11 - x12;
-            let x22 = x1 * (x16 / pivot1 - x17 * x18);
-            let x23 = k14 * x14 + k8 * x15 + x21 - k18 * (x1 * x18) - k19 * x22;
-            let x24 = x21 - k18 * x22;
-            let minv22 = k20 / pivot2;
-            let minv11 = k20 / pivot1 + x17 * x17 * minv22;
-            let x25 = x17 * minv22;
-            let minv12 = -x25;
-            let dqdd_dq11 = -x19 * x25 - x20 * minv11;
-            let dqdd_dq12 = minv11 * x23 - x25 * x24;
-            let dqdd_dq21 = x19 * minv22 + x20 * x25;
-            let dqdd_dq22 = minv22 * x24 - x25 * x23;
-            let dqdd_dqd11 = -k19 * (x4 * x25 + x3 * minv11);
-            let dqdd_dqd12 = -k19 * (x5 * minv11);
-            let dqdd_dqd21 = k19 * (x4 * minv22 + x3 * x25);
-            let dqdd_dqd22 = k19 * (x5 * x25);
+            let x15 = (tau2 - x10 - x14 * x13) / pivot2;
+            let x16 = k9 * (c2 * s1 + x3) - k7 * (x4 - s1 * s2);
+            let x17 = k13 * c1 - k12 * s1 - x16;
+            let x18 = k18 * c2 - k19 * s2;
+            let x19 = x6 * x18;
+            let x20 = qd1 * x18;
+            let x21 = x19 - x20;
+            let x22 = x8 - x9;
+            let x23 = x1 * (x13 / pivot1 - x14 * x15);
+            let x24 = k14 * x11 + k8 * x12 + x22 - k20 * (x1 * x15) - k21 * x23;
+            let x25 = x22 - k20 * x23;
+            let minv22 = k22 / pivot2;
+            let minv11 = k22 / pivot1 + x14 * x14 * minv22;
+            let x26 = x14 * minv22;
+            let minv12 = -x26;
+            let dqdd_dq11 = -x16 * x26 - x17 * minv11;
+            let dqdd_dq12 = minv11 * x24 - x26 * x25;
+            let dqdd_dq21 = x16 * minv22 + x17 * x26;
+            let dqdd_dq22 = minv22 * x25 - x26 * x24;
+            let dqdd_dqd11 = -x20 * x26 - x21 * minv11;
+            let dqdd_dqd12 = -x19 * minv11;
+            let dqdd_dqd21 = x20 * minv22 + x21 * x26;
+            let dqdd_dqd22 = x19 * x26;
             ::core::option::Option::Some((
                 ::dh_model::nalgebra::SMatrix::<
                     Real,

@@ -771,7 +771,7 @@ impl ::dh_model::Robot<3> for Planar3R {
             || body::<Real, true>(q),
         )
     }
-    /// Straight-line code: 23 additions, 16 multiplications, 0 divisions, 0 square roots, 6 sines and cosines.
+    /// Straight-line code: 8 additions, 9 multiplications, 0 divisions, 0 square roots, 6 sines and cosines.
     #[inline]
     fn jacobian_drift<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -800,22 +800,18 @@ impl ::dh_model::Robot<3> for Planar3R {
                 x1,
                 x2,
             ]);
-            let x5 = c1 + c12 + c4;
-            let x6 = s1 + s12 + s3;
-            let x7 = qd3 * s3;
-            let x8 = qd3 * c4;
-            let x9 = qd1 + qd2;
+            let x5 = qd1 * qd1;
+            let x6 = qd1 + qd2;
+            let x7 = x6 * x6;
+            let x8 = qd3 + x6;
+            let x9 = x8 * x8;
             ::dh_model::nalgebra::SVector::<
                 Real,
                 6,
             >::from_column_slice(
                 &[
-                    (-qd3 * (x8 + x9 * c4) - qd2 * (x8 + x9 * (c12 + c4))
-                        - qd1 * (x8 + qd1 * x5 - qd2 * (c1 - x5)))
-                        .get(),
-                    (-qd3 * (x7 + x9 * s3) - qd2 * (x7 + x9 * (s12 + s3))
-                        - qd1 * (x7 + qd1 * x6 - qd2 * (s1 - x6)))
-                        .get(),
+                    (-x5 * c1 - x7 * c12 - x9 * c4).get(),
+                    (-x5 * s1 - x7 * s12 - x9 * s3).get(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),

@@ -1717,7 +1717,7 @@ impl ::dh_model::Robot<6> for Stanford {
             || body::<Real, true>(q),
         )
     }
-    /// Straight-line code: 56 additions, 118 multiplications, 0 divisions, 0 square roots, 8 sines and cosines.
+    /// Straight-line code: 55 additions, 96 multiplications, 0 divisions, 0 square roots, 8 sines and cosines.
     #[inline]
     fn jacobian_drift<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -1745,7 +1745,9 @@ impl ::dh_model::Robot<6> for Stanford {
             let qd5: Value<Real, F> = Value(qd[4]);
             let qd6: Value<Real, F> = Value(qd[5]);
             let k0: Value<Real, F> = Value::constant(::core::f64::consts::FRAC_PI_2);
-            let k1: Value<Real, F> = Value::constant(0.13369999999999999);
+            let k1: Value<Real, F> = Value::constant(0.154);
+            let k2: Value<Real, F> = Value::constant(2.0);
+            let k3: Value<Real, F> = Value::constant(0.0203);
             let x1 = q4 - k0;
             let [(s1, c1), (s2, c2), (s5, c5), (s4o, c4o)] = ::dh_model::__private::sin_cos([
                 q1,
@@ -1757,53 +1759,60 @@ impl ::dh_model::Robot<6> for Stanford {
             let x3 = c1 * s2;
             let x4 = c2 * s1;
             let x5 = s1 * s2;
-            let x6 = q3 * c2;
-            let x7 = x2 * c4o - s1 * s4o;
-            let x8 = x2 * s4o + s1 * c4o;
-            let x9 = x4 * c4o + c1 * s4o;
+            let x6 = q3 * x3;
+            let x7 = q3 * x5;
+            let x8 = q3 * c2;
+            let x9 = x2 * s4o + s1 * c4o;
             let x10 = x4 * s4o - c1 * c4o;
-            let x11 = s2 * c4o;
-            let x12 = q3 * s2;
-            let x13 = q3 * x4;
-            let x14 = q3 * x2;
+            let x11 = s2 * s4o;
+            let x12 = c5 * x3 + s5 * (x2 * c4o - s1 * s4o);
+            let x13 = c5 * x5 + s5 * (x4 * c4o + c1 * s4o);
+            let x14 = s5 * (s2 * c4o) - c2 * c5;
+            let x15 = qd1 * qd1;
+            let x16 = qd2 * s1;
+            let x17 = qd2 * c1;
+            let x18 = qd2 * (qd1 * c1);
+            let x19 = qd2 * (qd1 * s1);
+            let x20 = (x16 * x16).value();
+            let x21 = (x17 * x17).value();
+            let x22 = x16 * x17;
+            let x23 = qd1 * x16;
+            let x24 = qd1 * x17;
+            let x25 = x15 + x21;
+            let x26 = x15 + x20;
+            let x27 = x19 - x23;
+            let x28 = x18 - x24;
+            let x29 = qd1 * x5 - c2 * x17;
+            let x30 = qd1 * x3 + c2 * x16;
+            let x31 = x5 * x16 + x3 * x17;
+            let x32 = x16 - qd4 * x3;
+            let x33 = x17 + qd4 * x5;
+            let x34 = qd1 + qd4 * c2;
+            let x35 = x32 + qd5 * x9;
+            let x36 = qd5 * x10 - x33;
+            let x37 = x34 + qd5 * x11;
             ::dh_model::nalgebra::SVector::<
                 Real,
                 6,
             >::from_column_slice(
                 &[
-                    (-qd3 * (qd1 * x5 - qd2 * x2)
-                        - qd2 * (qd2 * c1 * x12 - qd3 * x2 + qd1 * x13)
-                        + qd1 * (-qd3 * x5 - qd2 * s1 * x6 + qd1 * (k1 * s1 - q3 * x3)))
+                    (k1 * (x15 * s1) - x7 * x22 - x6 * x25 - x8 * (x19 + x23)
+                        - k2 * (qd3 * x29) - k3 * (s1 * x25 - c1 * x22))
                         .get(),
-                    (qd3 * (qd1 * x3 + qd2 * x4)
-                        + qd2 * (qd3 * x4 - qd2 * s1 * x12 + qd1 * x14)
-                        - qd1 * (-qd3 * x3 - qd2 * c1 * x6 + qd1 * (k1 * c1 + q3 * x5)))
+                    (-k1 * (x15 * c1) - x6 * x22 + x8 * (x18 + x24) - x7 * x26
+                        + k2 * (qd3 * x30) - k3 * (s1 * x22 - c1 * x26))
                         .get(),
-                    (-qd2
-                        * (qd3 * s2 + qd3 * (s1 * x5 + c1 * x3)
-                            + qd2 * (s1 * x13 + c1 * x14)))
+                    (x6 * x27 - x7 * x28 - x8 * (x20 + x21) - k2 * (qd3 * x31)
+                        + k3 * (s1 * x27 + c1 * x28))
                         .get(),
-                    (qd5 * qd6 * (c5 * x7 - s5 * x3) - qd4 * (qd5 * x7 + qd6 * s5 * x8)
-                        + qd2
-                            * (qd4 * x2 + qd5 * x3 * s4o
-                                + qd6 * (c5 * x2 - s5 * x3 * c4o))
-                        - qd1
-                            * (qd2 * c1 + qd4 * x5 - qd5 * x10
-                                + qd6 * (c5 * x5 + s5 * x9)))
+                    (-x18 - qd4 * x29 + qd5 * (x11 * x33 + x34 * x10)
+                        + qd6 * (x14 * x36 - x37 * x13))
                         .get(),
-                    (qd5 * qd6 * (c5 * x9 - s5 * x5) - qd4 * (qd5 * x9 + qd6 * s5 * x10)
-                        + qd2
-                            * (qd4 * x4 + qd5 * x5 * s4o
-                                + qd6 * (c5 * x4 - s5 * x5 * c4o))
-                        - qd1
-                            * (qd2 * s1 - qd4 * x3 + qd5 * x8
-                                - qd6 * (c5 * x3 + s5 * x7)))
+                    (qd4 * x30 - x19 - qd5 * (x34 * x9 - x11 * x32)
+                        + qd6 * (x37 * x12 - x14 * x35))
                         .get(),
-                    (qd4 * (qd5 * x11 + qd6 * s2 * s5 * s4o)
-                        - qd5 * qd6 * (c2 * s5 + c5 * x11)
-                        - qd2
-                            * (qd4 * s2 - qd5 * c2 * s4o
-                                + qd6 * (c5 * s2 + c2 * s5 * c4o)))
+                    (qd5 * (x10 * x32 + x9 * x33) - qd4 * x31
+                        - qd6 * (x13 * x35 - x12 * x36))
                         .get(),
                 ],
             )

@@ -453,7 +453,7 @@ impl ::dh_model::Robot<2> for TwoLink {
         let _ = q;
         ::dh_model::nalgebra::zero::<Real>()
     }
-    /// Straight-line code: 8 additions, 10 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
+    /// Straight-line code: 4 additions, 6 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
     #[inline]
     fn jacobian_drift<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -475,14 +475,16 @@ impl ::dh_model::Robot<2> for TwoLink {
             let qd2: Value<Real, F> = Value(qd[1]);
             let x1 = q1 + q2;
             let [(s1, c1), (s12, c12)] = ::dh_model::__private::sin_cos([q1, x1]);
-            let x2 = qd1 + qd2;
+            let x2 = qd1 * qd1;
+            let x3 = qd1 + qd2;
+            let x4 = x3 * x3;
             ::dh_model::nalgebra::SVector::<
                 Real,
                 6,
             >::from_column_slice(
                 &[
-                    (-qd2 * (x2 * c12) - qd1 * (qd2 * c12 + qd1 * (c1 + c12))).get(),
-                    (-qd2 * (x2 * s12) - qd1 * (qd2 * s12 + qd1 * (s1 + s12))).get(),
+                    (-x2 * c1 - x4 * c12).get(),
+                    (-x2 * s1 - x4 * s12).get(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),

@@ -91,6 +91,14 @@ fn bench_robot<const N: usize, const W: usize, R: Robot<N>>(c: &mut Criterion, r
             ));
         })
     });
+    // `J̇ q̇`, the drift term of operational-space control, beside the derivatives it is
+    // listed with in #17.
+    group.bench_function("generated/jacobian_drift", |b| {
+        b.iter(|| {
+            let [q, qd, _] = pick();
+            black_box(&robot.jacobian_drift(black_box(q), black_box(qd)));
+        })
+    });
     // The same three matrices from three generated functions and a Cholesky factorisation:
     // what a user could compose today, and a measure of what one monolithic function costs.
     group.bench_function("composed/forward_dynamics_derivatives", |b| {

@@ -99,16 +99,17 @@ impl Generated {
                     return function(&model, method, &Derivation::default(), Shape::AlwaysNone, b);
                 };
                 let shape = method.shape(n, b);
-                let mut best = function(&model, method, &first, shape.clone(), b);
+                // Each derivation as it would be emitted (factored where cheaper), so that
+                // the choice is between the counts the code will have.
+                let emitted = |f: Function| factored(&f).unwrap_or(f);
+                let mut best = emitted(function(&model, method, &first, shape.clone(), b));
                 for other in method.alternatives(&mut model) {
-                    let candidate = function(&model, method, &other, shape.clone(), b);
+                    let candidate = emitted(function(&model, method, &other, shape.clone(), b));
                     if tuning::cheaper(&emit::count(&candidate), &emit::count(&best)) {
                         best = candidate;
                     }
                 }
-                // The cheapest derivation, then factored where that is cheaper still in
-                // every operation, so no count rises over the derivation chosen.
-                factored(&best).unwrap_or(best)
+                best
             })
             .collect();
         Generated {

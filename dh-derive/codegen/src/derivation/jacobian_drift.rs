@@ -1,8 +1,13 @@
 //! `J̇ q̇`: the end point's acceleration when `q̈ = 0`, the drift term of operational-space
-//! control (`ẍ = J q̈ + J̇ q̇`), by differentiating the twist `J q̇` along the motion.
+//! control (`ẍ = J q̈ + J̇ q̇`): by differentiating the twist `J q̇` along the motion, or by
+//! Newton–Euler's outward pass; the emitter takes the cheaper.
+
+use dh_model::JointKind;
 
 use super::Model;
+use super::newton_euler::u_matrix;
 use crate::graph::{Direction, Id, Var, VarKind};
+use crate::vector::VectorAlgebra;
 
 impl Model {
     /// `J̇(q, q̇) q̇`, rows `[v; w]`: `Σ_k ∂(J q̇)/∂q_k q̇_k`, with `q̇` held constant inside
@@ -36,4 +41,56 @@ impl Model {
             })
             .collect()
     }
+
+    /// `J̇(q, q̇) q̇` by Newton–Euler's outward pass with `q̈ = 0`: each joint origin's
+    /// acceleration `a_i = a_{i-1} + U_{i-1} (p_i − p_{i-1})` (`U = [ω̇]× + [ω]×[ω]×`, a
+    /// slider's `2 q̇_i ω × z_i` added), `ω̇_i = ω̇_{i-1} + q̇_i ω_{i-1} × z_i` for a revolute
+    /// joint, and the tool point's `a_n + U_n (p_tool − p_n)` with `ω̇_n`. O(n) where the
+    /// twist's derivative is O(n²): the Panda's drift takes 191 multiplications against 629.
+    ///
+    /// It runs in the world frame, on the poses the Jacobian is made of, so that it takes the
+    /// poses' sines and cosines (the summed angle of parallel axes): written in joint frames,
+    /// as inverse dynamics is, it took each joint angle's own as well, and the last joint's,
+    /// which the tool point on its axis does not depend on (the Panda's 12 became 14).
+    pub fn jacobian_drift_recursive(&mut self) -> Vec<Id> {
+        let poses = self.poses();
+        let qd = self.inputs.qd.clone();
+        let g = &mut self.graph;
+        let zero = g.constant(0.0);
+        let zero3 = [zero; 3];
+        // Link i-1's ω, ω̇ and its joint frame origin's acceleration, world frame.
+        let (mut w, mut dw, mut a) = (zero3, zero3, zero3);
+        let mut origin = poses.joint[0].1;
+        let mut u = u_matrix(g, w, dw);
+        for (i, (&qd_i, (r, p))) in qd.iter().zip(&poses.joint).enumerate() {
+            let z = [r[0][2], r[1][2], r[2][2]];
+            let arm = g.vsub(*p, origin);
+            let ua = g.mv(&u, arm);
+            a = g.vadd(a, ua);
+            let wz = g.cross(w, z);
+            let turn = g.vscale(qd_i, wz);
+            match self.chain.joints[i].kind {
+                JointKind::Revolute => {
+                    let spin = g.vscale(qd_i, z);
+                    w = g.vadd(w, spin);
+                    dw = g.vadd(dw, turn);
+                }
+                JointKind::Prismatic => {
+                    let two = g.constant(2.0);
+                    let coriolis = g.vscale(two, turn);
+                    a = g.vadd(a, coriolis);
+                }
+            }
+            u = u_matrix(g, w, dw);
+            origin = *p;
+        }
+        let arm = g.vsub(poses.tool.1, origin);
+        let ua = g.mv(&u, arm);
+        let linear = g.vadd(a, ua);
+        [linear, dw].concat()
+    }
 }
+
+#[cfg(test)]
+#[path = "jacobian_drift_tests.rs"]
+mod tests;

@@ -57,7 +57,7 @@ pub(super) fn cross_ez(g: &mut Graph, w: V3, k: Id) -> V3 {
 
 /// Khalil's `U = [ω̇]× + [ω]×[ω]×`, so that `ω̇ × r + ω × (ω × r) = U r` for any `r`: six
 /// products of `ω` shared by every vector it acts on (the first moment and the next origin).
-fn u_matrix(g: &mut Graph, w: V3, dw: V3) -> M3 {
+pub(super) fn u_matrix(g: &mut Graph, w: V3, dw: V3) -> M3 {
     let sq = [0, 1, 2].map(|i| g.mul(w[i], w[i]));
     let (w01, w02, w12) = (g.mul(w[0], w[1]), g.mul(w[0], w[2]), g.mul(w[1], w[2]));
     let diag = |g: &mut Graph, a: usize, b: usize| {

@@ -1,0 +1,64 @@
+//! Both derivations of `J̇ q̇`, each evaluated on the graph whether or not the emitter picks
+//! it, on random arms (revolute and prismatic joints, both conventions, a base and a tool):
+//! against the numeric model's (the derivative of its own Jacobian times `q̇` along the
+//! motion, by a five-point stencil, which shares no code with the generator) and against
+//! each other, which are the same number by different algebra.
+
+use dh_model::arbitrary::robot_and_state;
+use dh_model::nalgebra::DVector;
+use dh_model::numeric::max_abs;
+use dh_model::{NumericModel, RobotSpec};
+use proptest::prelude::*;
+
+use crate::derivation::Model;
+use crate::graph::{Id, Var, VarKind};
+
+/// `ids` at `(q, q̇)`.
+fn evaluate(model: &Model, ids: &[Id], q: &[f64], qd: &[f64]) -> DVector<f64> {
+    DVector::from_vec(model.graph.evaluate(ids, &|v: Var| match v.kind {
+        VarKind::Q => q[v.index],
+        VarKind::Qd => qd[v.index],
+        _ => f64::NAN,
+    }))
+}
+
+fn check(spec: &RobotSpec, q: &[f64], qd: &[f64]) -> Result<(), TestCaseError> {
+    let numeric = NumericModel::new(spec).unwrap();
+    let want = numeric.jacobian_drift(q, qd);
+    // The drift's scale: |q̇|² times the arm's reach, at least one.
+    let reach = max_abs(&numeric.jacobian(q)).max(1.0);
+    let speed = qd.iter().map(|v| v * v).sum::<f64>().max(1.0);
+    let scale = reach * speed;
+    let mut model = Model::new(spec);
+    let twist = model.jacobian_drift();
+    let recursive = model.jacobian_drift_recursive();
+    let twist = evaluate(&model, &twist, q, qd);
+    let recursive = evaluate(&model, &recursive, q, qd);
+    for (name, got) in [
+        ("the twist's derivative", &twist),
+        ("recursive", &recursive),
+    ] {
+        let err = max_abs(&(got - &want));
+        prop_assert!(
+            err <= 1e-8 * scale,
+            "{name}: J̇ q̇ off by {err:e}\n got {got}\nwant {want}"
+        );
+    }
+    let apart = max_abs(&(&twist - &recursive));
+    prop_assert!(
+        apart <= 1e-12 * scale,
+        "the two derivations differ by {apart:e}"
+    );
+    Ok(())
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+
+    #[test]
+    fn both_derivations_are_the_jacobians_rate_times_the_velocity(
+        (spec, (q, qd, _)) in robot_and_state(1..=7)
+    ) {
+        check(&spec, &q, &qd)?;
+    }
+}
