@@ -91,8 +91,8 @@ fn bench_robot<const N: usize, const W: usize, R: Robot<N>>(c: &mut Criterion, r
             ));
         })
     });
-    // `J̇ q̇`, the drift term of operational-space control, beside the derivatives it is
-    // listed with in #17.
+    // `J̇ q̇`, the drift term of operational-space control, derived beside the derivatives
+    // for the same users.
     group.bench_function("generated/jacobian_drift", |b| {
         b.iter(|| {
             let [q, qd, _] = pick();

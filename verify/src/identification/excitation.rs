@@ -8,7 +8,7 @@
 //! oscillation scaled to a share (25 to 100%, itself a variable) of the largest amplitude its
 //! bounds allow, and placed within the joint's range (a variable again). The cost is the
 //! logarithm of the condition number of the base regressor stacked over `samples` instants
-//! of a period; the covariance matrix adaptation evolution strategy ([`super::search`])
+//! of a period; the covariance matrix adaptation evolution strategy (CMA-ES, `search.rs`)
 //! minimises it from the best of several random trajectories. The random trajectories' median
 //! condition number is reported beside the optimised one, for comparison.
 

@@ -13,7 +13,7 @@
 //!   through faer's QR;
 //! - [`identify`]: the whole run, its table, validation on a second log, the estimates file;
 //! - [`plot`]: measured against predicted torques, and the residuals, as SVG;
-//! - [`search`]: the excitation's optimiser (CMA-ES).
+//! - `search` (private): the excitation's optimiser, CMA-ES.
 //!
 //! [`model`] holds the robot: its base regressor as a [`dh_codegen::Tape`], evaluated per
 //! sample without compiling anything, so that any description can be identified from the
@@ -28,7 +28,7 @@ pub mod identify;
 pub mod least_squares;
 pub mod model;
 pub mod plot;
-pub mod search;
+mod search;
 pub mod simulate;
 
 use std::fmt;

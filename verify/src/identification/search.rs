@@ -3,10 +3,10 @@
 //! 2016), which needs no gradient and learns the cost's scaling and correlations as it goes.
 //!
 //! The excitation's cost (the logarithm of a condition number, a ratio of singular values) has
-//! no useful gradient where the two extreme singular values cross, and its 60 variables for a
-//! six-joint arm are correlated through the regressor. A (1+1) strategy with one step size for
-//! every variable, tried first, ended its 3000 evaluations at condition numbers 49–60 on the
-//! Puma 560 with its motors; this one at 37–39 (docs/identification.md).
+//! kinks wherever the largest or the smallest singular value changes hands, and its 60
+//! variables for a six-joint arm are correlated through the regressor. A (1+1) strategy with
+//! one step size for every variable, tried first, ended its 3000 evaluations at condition
+//! numbers 49–60 on the Puma 560 with its motors; this one at 38–42 (docs/identification.md).
 
 use faer::{Mat, Side};
 
@@ -14,7 +14,7 @@ use super::simulate::Gaussian;
 
 /// The best point found, its cost, and the evaluations spent.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Minimum {
+pub(super) struct Minimum {
     /// The point.
     pub point: Vec<f64>,
     /// Its cost.
@@ -29,7 +29,7 @@ const SMALLEST_STEP: f64 = 1e-9;
 
 /// Minimises `cost` from `start` (whose cost is `start_cost`) with steps of about `step` at
 /// first, within `budget` evaluations, drawing from `gaussian`.
-pub fn minimise(
+pub(super) fn minimise(
     cost: impl Fn(&[f64]) -> f64,
     start: &[f64],
     start_cost: f64,
