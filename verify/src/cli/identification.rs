@@ -90,7 +90,8 @@ pub struct ExciteOptions {
     /// Largest joint acceleration: one value, or one per joint (rad/s² or length units/s²).
     #[arg(long, default_value = "6")]
     pub max_acceleration: String,
-    /// Cost evaluations of the search.
+    /// Cost evaluations of the search, at most: it spends them a generation at a time
+    /// (the random trajectories among them) and stops early once it has converged.
     #[arg(long, default_value_t = 3000)]
     pub evaluations: usize,
     /// Instants of a period the condition number is taken over.

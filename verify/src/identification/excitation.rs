@@ -45,7 +45,8 @@ pub struct Settings {
     pub harmonics: usize,
     /// Instants of a period the cost stacks the regressor over.
     pub samples: usize,
-    /// Cost evaluations of the search.
+    /// Cost evaluations of the search, at most (spent a generation at a time, the random
+    /// trajectories among them; fewer where it converges first).
     pub evaluations: usize,
     /// Random trajectories drawn before the search (the best starts it).
     pub random_trials: usize,
