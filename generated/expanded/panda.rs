@@ -3067,15 +3067,15 @@ impl ::dh_model::Robot<7> for Panda {
             let x54 = x43 + qd4 * (x10 * x41 + x42 * x8);
             let x55 = x44 - qd4 * (x42 * x6 - x10 * x40);
             let x56 = x39 + qd4 * (x8 * x40 + x6 * x41);
-            let x57 = (x51 * x51).value();
-            let x58 = (x52 * x52).value();
-            let x59 = (x53 * x53).value();
-            let x60 = (x51 * x52).value();
-            let x61 = (x53 * x51).value();
-            let x62 = (x53 * x52).value();
-            let x63 = k2 * x11 + k3 * x12;
-            let x64 = k2 * x13 + k3 * x14;
-            let x65 = k2 * x15 + k3 * x16;
+            let x57 = k2 * x11 + k3 * x12;
+            let x58 = k2 * x13 + k3 * x14;
+            let x59 = k2 * x15 + k3 * x16;
+            let x60 = (x51 * x51).value();
+            let x61 = (x52 * x52).value();
+            let x62 = (x53 * x53).value();
+            let x63 = (x51 * x52).value();
+            let x64 = (x53 * x51).value();
+            let x65 = (x53 * x52).value();
             let x66 = qd5 * x12 - x51;
             let x67 = qd5 * x14 - x52;
             let x68 = qd5 * x16 - x53;
@@ -3099,20 +3099,20 @@ impl ::dh_model::Robot<7> for Panda {
                 6,
             >::from_column_slice(
                 &[
-                    ((x59 + x58) * x63
+                    (x57 * (x62 + x61)
                         - k4 * (x4 * x36 + x2 * (x29 + x35) + c2 * (x33 + x37))
                         - k2 * (x5 * (x47 + x46) - x7 * (x39 - x48) - x9 * (x49 + x44))
-                        - x64 * (x60 + x56) - x65 * (x61 + x55) - x26 * (x77 + x76)
+                        - x58 * (x63 + x56) - x59 * (x64 + x55) - x26 * (x77 + x76)
                         + x27 * (x78 + x74) + x28 * (x79 + x73))
                         .get(),
-                    ((x59 + x57) * x64
+                    (x58 * (x62 + x60)
                         - k4 * (x2 * x36 + x4 * (x29 + x34) - c2 * (x32 + x38))
-                        + x63 * (x56 - x60) + x65 * (x54 - x62)
+                        + x57 * (x56 - x63) + x59 * (x54 - x65)
                         - k2 * (x5 * (x39 + x48) + x7 * (x47 + x45) + x9 * (x50 + x43))
                         - x27 * (x77 + x75) - x26 * (x74 - x78) - x28 * (x72 - x80))
                         .get(),
                     (k4 * (x2 * (x33 - x37) - x4 * (x32 - x38) - c2 * (x34 + x35))
-                        - x65 * (x57 + x58) + x64 * (x62 + x54) - x63 * (x55 - x61)
+                        - x59 * (x60 + x61) + x58 * (x65 + x54) - x57 * (x55 - x64)
                         + k2 * (x9 * (x45 + x46) + x5 * (x44 - x49) - x7 * (x43 - x50))
                         + x28 * (x75 + x76) + x26 * (x73 - x79) - x27 * (x80 + x72))
                         .get(),

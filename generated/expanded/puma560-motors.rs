@@ -1943,7 +1943,7 @@ impl ::dh_model::Robot<6> for Puma560Motors {
             || body::<Real, true>(q),
         )
     }
-    /// Straight-line code: 67 additions, 136 multiplications, 0 divisions, 0 square roots, 10 sines and cosines.
+    /// Straight-line code: 67 additions, 113 multiplications, 0 divisions, 0 square roots, 10 sines and cosines.
     #[inline]
     fn jacobian_drift<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -1970,10 +1970,9 @@ impl ::dh_model::Robot<6> for Puma560Motors {
             let qd4: Value<Real, F> = Value(qd[3]);
             let qd5: Value<Real, F> = Value(qd[4]);
             let qd6: Value<Real, F> = Value(qd[5]);
-            let k0: Value<Real, F> = Value::constant(0.0203);
-            let k1: Value<Real, F> = Value::constant(0.6718299999999999);
-            let k2: Value<Real, F> = Value::constant(0.4318);
-            let k3: Value<Real, F> = Value::constant(0.15005);
+            let k0: Value<Real, F> = Value::constant(0.4318);
+            let k1: Value<Real, F> = Value::constant(0.15005);
+            let k2: Value<Real, F> = Value::constant(0.0203);
             let x1 = q2 + q3;
             let [(s1, c1), (s2, c2), (s4, c4), (s5, c5), (s23, c23)] = ::dh_model::__private::sin_cos([
                 q1,
@@ -1982,61 +1981,67 @@ impl ::dh_model::Robot<6> for Puma560Motors {
                 q5,
                 x1,
             ]);
-            let x2 = c2 - s23;
-            let x3 = k0 * s23 + k1 + k2 * (s2 + c23);
-            let x4 = s1 * s4 - c1 * c4 * c23;
-            let x5 = c4 * s1 + c1 * s4 * c23;
-            let x6 = c1 * s4 + c4 * s1 * c23;
-            let x7 = c1 * c4 - s1 * s4 * c23;
-            let x8 = qd2 * (x3 - k1) - qd3 * (k2 * s2 + k1 - x3);
-            let x9 = qd2 + qd3;
-            let x10 = k2 * c23 + k0 * s23;
-            let x11 = s1 * x10;
-            let x12 = k2 * (s1 * s2) + x11;
-            let x13 = k0 * c23 - k2 * s23;
-            let x14 = qd3 * x13 + qd2 * (k2 * c2 + x13);
-            let x15 = x9 * x13;
-            let x16 = c1 * x10;
-            let x17 = k2 * (c1 * s2) + x16;
-            let x18 = s1 * x11 + c1 * x16;
-            let x19 = c4 * s5 * s23 - c5 * c23;
-            let x20 = qd4 * c23 + qd5 * s4 * s23;
+            let x2 = k0 * s2;
+            let x3 = k1 * s1 + k0 * (c1 * c2);
+            let x4 = k1 * c1 - k0 * (c2 * s1);
+            let x5 = c1 * c23;
+            let x6 = c1 * s23;
+            let x7 = s1 * c23;
+            let x8 = s1 * s23;
+            let x9 = k2 * x5 - k0 * x6;
+            let x10 = k2 * x7 - k0 * x8;
+            let x11 = c4 * s1 + s4 * x5;
+            let x12 = s4 * x7 - c1 * c4;
+            let x13 = s4 * s23;
+            let x14 = c5 * x6 + s5 * (c4 * x5 - s1 * s4);
+            let x15 = c5 * x8 + s5 * (c1 * s4 + c4 * x7);
+            let x16 = s5 * (c4 * s23) - c5 * c23;
+            let x17 = k0 * c23 + k2 * s23;
+            let x18 = qd2 * s1;
+            let x19 = qd2 * c1;
+            let x20 = qd1 * c1;
+            let x21 = qd1 * s1;
+            let x22 = qd2 * x20;
+            let x23 = qd2 * x21;
+            let x24 = qd3 * (c1 * x18 - s1 * x19);
+            let x25 = x18 + qd3 * s1;
+            let x26 = x19 + qd3 * c1;
+            let x27 = x22 + qd3 * x20;
+            let x28 = x23 + qd3 * x21;
+            let x29 = qd4 * x6 - x25;
+            let x30 = x26 + qd4 * x8;
+            let x31 = qd1 + qd4 * c23;
+            let x32 = qd5 * x11 - x29;
+            let x33 = qd5 * x12 - x30;
+            let x34 = qd5 * x13 + x31;
+            let x35 = x2 * x19 - qd1 * x4;
+            let x36 = qd1 * x3 - x2 * x18;
+            let x37 = x18 * x4 - x19 * x3;
+            let x38 = x26 * x17 + qd1 * x10;
+            let x39 = qd1 * x9 - x25 * x17;
+            let x40 = x25 * x10 + x26 * x9;
             ::dh_model::nalgebra::SVector::<
                 Real,
                 6,
             >::from_column_slice(
                 &[
-                    (qd3 * (qd1 * x11 - c1 * x15) + qd2 * (qd1 * x12 - c1 * x14)
-                        - qd1
-                            * (qd1 * (k3 * s1 + k0 * (c1 * c23) + k2 * (c1 * x2))
-                                - s1 * x8))
+                    (x2 * x23 + x17 * x28 + x10 * x24 + x19 * x37 - qd1 * x36 - x26 * x40
+                        - qd1 * x39)
                         .get(),
-                    (-qd3 * (qd1 * x16 + s1 * x15) - qd2 * (qd1 * x17 + s1 * x14)
-                        + qd1
-                            * (qd1 * (k3 * c1 - k0 * (s1 * c23) - k2 * (s1 * x2))
-                                - c1 * x8))
+                    (-x2 * x22 - x17 * x27 - x9 * x24 + x18 * x37 - qd1 * x35 - qd1 * x38
+                        - x25 * x40)
                         .get(),
-                    (-qd3 * (x9 * x18) - qd2 * (qd3 * x18 + qd2 * (s1 * x12 + c1 * x17)))
+                    (-x22 * x4 - x23 * x3 + x27 * x10 - x28 * x9 + x18 * x36 - x19 * x35
+                        + x25 * x39 - x26 * x38)
                         .get(),
-                    (qd5 * qd6 * (c1 * s5 * s23 + c5 * x4)
-                        - qd4 * (qd5 * x4 - qd6 * s5 * x5)
-                        + x9 * (qd6 * (c1 * x19) - c1 * x20)
-                        + qd1
-                            * (x9 * c1 + qd4 * s1 * s23 + qd5 * x7
-                                + qd6 * (c5 * s1 * s23 + s5 * x6)))
+                    (x27 - qd4 * (c23 * x26 - qd1 * x8) - qd5 * (x13 * x30 + x31 * x12)
+                        - qd6 * (x16 * x33 - x34 * x15))
                         .get(),
-                    (qd4 * (qd5 * x6 - qd6 * s5 * x7)
-                        - qd5 * qd6 * (c5 * x6 - s1 * s5 * s23)
-                        + x9 * (qd6 * (s1 * x19) - s1 * x20)
-                        + qd1
-                            * (x9 * s1 - qd4 * c1 * s23 + qd5 * x5
-                                + qd6 * (s5 * x4 - c1 * c5 * s23)))
+                    (x28 - qd4 * (qd1 * x6 + c23 * x25) + qd5 * (x31 * x11 + x13 * x29)
+                        - qd6 * (x34 * x14 - x16 * x32))
                         .get(),
-                    (qd4 * (s23 * (qd5 * c4 + qd6 * s4 * s5))
-                        - qd5 * qd6 * (s5 * c23 + c4 * c5 * s23)
-                        - x9
-                            * (qd4 * s23 - qd5 * s4 * c23
-                                + qd6 * (c5 * s23 + c4 * s5 * c23)))
+                    (-x24 - qd4 * (x8 * x25 + x6 * x26) - qd5 * (x12 * x29 - x11 * x30)
+                        - qd6 * (x15 * x32 - x14 * x33))
                         .get(),
                 ],
             )

@@ -1717,7 +1717,7 @@ impl ::dh_model::Robot<6> for Stanford {
             || body::<Real, true>(q),
         )
     }
-    /// Straight-line code: 55 additions, 96 multiplications, 0 divisions, 0 square roots, 8 sines and cosines.
+    /// Straight-line code: 52 additions, 94 multiplications, 0 divisions, 0 square roots, 8 sines and cosines.
     #[inline]
     fn jacobian_drift<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -1745,9 +1745,9 @@ impl ::dh_model::Robot<6> for Stanford {
             let qd5: Value<Real, F> = Value(qd[4]);
             let qd6: Value<Real, F> = Value(qd[5]);
             let k0: Value<Real, F> = Value::constant(::core::f64::consts::FRAC_PI_2);
-            let k1: Value<Real, F> = Value::constant(0.154);
+            let k1: Value<Real, F> = Value::constant(0.0203);
             let k2: Value<Real, F> = Value::constant(2.0);
-            let k3: Value<Real, F> = Value::constant(0.0203);
+            let k3: Value<Real, F> = Value::constant(0.13369999999999999);
             let x1 = q4 - k0;
             let [(s1, c1), (s2, c2), (s5, c5), (s4o, c4o)] = ::dh_model::__private::sin_cos([
                 q1,
@@ -1768,51 +1768,44 @@ impl ::dh_model::Robot<6> for Stanford {
             let x12 = c5 * x3 + s5 * (x2 * c4o - s1 * s4o);
             let x13 = c5 * x5 + s5 * (x4 * c4o + c1 * s4o);
             let x14 = s5 * (s2 * c4o) - c2 * c5;
-            let x15 = qd1 * qd1;
-            let x16 = qd2 * s1;
-            let x17 = qd2 * c1;
-            let x18 = qd2 * (qd1 * c1);
-            let x19 = qd2 * (qd1 * s1);
-            let x20 = (x16 * x16).value();
-            let x21 = (x17 * x17).value();
-            let x22 = x16 * x17;
-            let x23 = qd1 * x16;
-            let x24 = qd1 * x17;
-            let x25 = x15 + x21;
-            let x26 = x15 + x20;
-            let x27 = x19 - x23;
-            let x28 = x18 - x24;
-            let x29 = qd1 * x5 - c2 * x17;
-            let x30 = qd1 * x3 + c2 * x16;
-            let x31 = x5 * x16 + x3 * x17;
-            let x32 = x16 - qd4 * x3;
-            let x33 = x17 + qd4 * x5;
-            let x34 = qd1 + qd4 * c2;
-            let x35 = x32 + qd5 * x9;
-            let x36 = qd5 * x10 - x33;
-            let x37 = x34 + qd5 * x11;
+            let x15 = qd2 * s1;
+            let x16 = qd2 * c1;
+            let x17 = qd1 * c1;
+            let x18 = qd1 * s1;
+            let x19 = qd2 * x17;
+            let x20 = qd2 * x18;
+            let x21 = qd1 * x5 - c2 * x16;
+            let x22 = qd1 * x3 + c2 * x15;
+            let x23 = x5 * x15 + x3 * x16;
+            let x24 = x15 - qd4 * x3;
+            let x25 = x16 + qd4 * x5;
+            let x26 = qd1 + qd4 * c2;
+            let x27 = x24 + qd5 * x9;
+            let x28 = qd5 * x10 - x25;
+            let x29 = x26 + qd5 * x11;
+            let x30 = x8 * x16 - qd1 * x7;
+            let x31 = x8 * x15 + qd1 * x6;
+            let x32 = x15 * x7 + x16 * x6 - k1 * (c1 * x15 - s1 * x16);
             ::dh_model::nalgebra::SVector::<
                 Real,
                 6,
             >::from_column_slice(
                 &[
-                    (k1 * (x15 * s1) - x7 * x22 - x6 * x25 - x8 * (x19 + x23)
-                        - k2 * (qd3 * x29) - k3 * (s1 * x25 - c1 * x22))
+                    (-x8 * x20 - k2 * (qd3 * x21) + qd1 * (k3 * x18 - x31) - x16 * x32)
                         .get(),
-                    (-k1 * (x15 * c1) - x6 * x22 + x8 * (x18 + x24) - x7 * x26
-                        + k2 * (qd3 * x30) - k3 * (s1 * x22 - c1 * x26))
+                    (x8 * x19 + k2 * (qd3 * x22) - qd1 * (k3 * x17 - x30) - x15 * x32)
                         .get(),
-                    (x6 * x27 - x7 * x28 - x8 * (x20 + x21) - k2 * (qd3 * x31)
-                        + k3 * (s1 * x27 + c1 * x28))
+                    (x6 * x20 - x7 * x19 + k1 * (c1 * x19 + s1 * x20) - k2 * (qd3 * x23)
+                        - x15 * (k1 * x18 + x31) - x16 * (k1 * x17 + x30))
                         .get(),
-                    (-x18 - qd4 * x29 + qd5 * (x11 * x33 + x34 * x10)
-                        + qd6 * (x14 * x36 - x37 * x13))
+                    (-x19 - qd4 * x21 + qd5 * (x11 * x25 + x26 * x10)
+                        + qd6 * (x14 * x28 - x29 * x13))
                         .get(),
-                    (qd4 * x30 - x19 - qd5 * (x34 * x9 - x11 * x32)
-                        + qd6 * (x37 * x12 - x14 * x35))
+                    (qd4 * x22 - x20 - qd5 * (x26 * x9 - x11 * x24)
+                        + qd6 * (x29 * x12 - x14 * x27))
                         .get(),
-                    (qd5 * (x10 * x32 + x9 * x33) - qd4 * x31
-                        - qd6 * (x13 * x35 - x12 * x36))
+                    (qd5 * (x10 * x24 + x9 * x25) - qd4 * x23
+                        - qd6 * (x13 * x27 - x12 * x28))
                         .get(),
                 ],
             )

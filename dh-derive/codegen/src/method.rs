@@ -365,7 +365,10 @@ impl Method {
         let christoffel = model.dof <= CHRISTOFFEL_MAX_JOINTS;
         match self {
             Method::GravityTorques => vec![model.gravity_from_potential().into()],
-            Method::JacobianDrift => vec![model.jacobian_drift_recursive().into()],
+            Method::JacobianDrift => vec![
+                model.jacobian_drift_recursive(false).into(),
+                model.jacobian_drift_recursive(true).into(),
+            ],
             Method::InverseDynamics if christoffel => {
                 vec![model.inverse_dynamics_assembled().into()]
             }

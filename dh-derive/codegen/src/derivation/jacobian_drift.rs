@@ -6,8 +6,8 @@ use dh_model::JointKind;
 
 use super::Model;
 use super::newton_euler::u_matrix;
-use crate::graph::{Direction, Id, Var, VarKind};
-use crate::vector::VectorAlgebra;
+use crate::graph::{Direction, Graph, Id, Var, VarKind};
+use crate::vector::{V3, VectorAlgebra};
 
 impl Model {
     /// `J̇(q, q̇) q̇`, rows `[v; w]`: `Σ_k ∂(J q̇)/∂q_k q̇_k`, with `q̇` held constant inside
@@ -52,7 +52,13 @@ impl Model {
     /// poses' sines and cosines (the summed angle of parallel axes): written in joint frames,
     /// as inverse dynamics is, it took each joint angle's own as well, and the last joint's,
     /// which the tool point on its axis does not depend on (the Panda's 12 became 14).
-    pub fn jacobian_drift_recursive(&mut self) -> Vec<Id> {
+    ///
+    /// Each arm's `U r` is `U`'s nine products (after its six of `ω`), or `by_cross_products`
+    /// `ω̇ × r + ω × (ω × r)`: three more multiplications and three fewer additions where
+    /// every vector is full, dearer where `ω` has zeros (a planar arm's). The emitter takes
+    /// the cheaper: the Puma's 113 multiplications by cross products against 136 by the
+    /// twist's derivative (and 108 by `U`, with 73 additions against 67).
+    pub fn jacobian_drift_recursive(&mut self, by_cross_products: bool) -> Vec<Id> {
         let poses = self.poses();
         let qd = self.inputs.qd.clone();
         let g = &mut self.graph;
@@ -61,12 +67,11 @@ impl Model {
         // Link i-1's ω, ω̇ and its joint frame origin's acceleration, world frame.
         let (mut w, mut dw, mut a) = (zero3, zero3, zero3);
         let mut origin = poses.joint[0].1;
-        let mut u = u_matrix(g, w, dw);
         for (i, (&qd_i, (r, p))) in qd.iter().zip(&poses.joint).enumerate() {
             let z = [r[0][2], r[1][2], r[2][2]];
             let arm = g.vsub(*p, origin);
-            let ua = g.mv(&u, arm);
-            a = g.vadd(a, ua);
+            let moved = transport(g, (w, dw), arm, by_cross_products);
+            a = g.vadd(a, moved);
             let wz = g.cross(w, z);
             let turn = g.vscale(qd_i, wz);
             match self.chain.joints[i].kind {
@@ -81,13 +86,26 @@ impl Model {
                     a = g.vadd(a, coriolis);
                 }
             }
-            u = u_matrix(g, w, dw);
             origin = *p;
         }
         let arm = g.vsub(poses.tool.1, origin);
-        let ua = g.mv(&u, arm);
-        let linear = g.vadd(a, ua);
+        let moved = transport(g, (w, dw), arm, by_cross_products);
+        let linear = g.vadd(a, moved);
         [linear, dw].concat()
+    }
+}
+
+/// `ω̇ × r + ω × (ω × r)`, the acceleration of a point `r` from a link's origin relative to
+/// the origin's: by Khalil's `U` ([`u_matrix`]) or by the cross products themselves.
+fn transport(g: &mut Graph, (w, dw): (V3, V3), r: V3, by_cross_products: bool) -> V3 {
+    if by_cross_products {
+        let turning = g.cross(dw, r);
+        let circling = g.cross(w, r);
+        let inward = g.cross(w, circling);
+        g.vadd(turning, inward)
+    } else {
+        let u = u_matrix(g, w, dw);
+        g.mv(&u, r)
     }
 }
 

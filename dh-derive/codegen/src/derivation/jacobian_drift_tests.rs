@@ -1,4 +1,4 @@
-//! Both derivations of `J̇ q̇`, each evaluated on the graph whether or not the emitter picks
+//! The three derivations of `J̇ q̇`, each evaluated on the graph whether or not the emitter picks
 //! it, on random arms (revolute and prismatic joints, both conventions, a base and a tool):
 //! against the numeric model's (the derivative of its own Jacobian times `q̇` along the
 //! motion, by a five-point stencil, which shares no code with the generator) and against
@@ -31,12 +31,15 @@ fn check(spec: &RobotSpec, q: &[f64], qd: &[f64]) -> Result<(), TestCaseError> {
     let scale = reach * speed;
     let mut model = Model::new(spec);
     let twist = model.jacobian_drift();
-    let recursive = model.jacobian_drift_recursive();
+    let by_u = model.jacobian_drift_recursive(false);
+    let by_cross_products = model.jacobian_drift_recursive(true);
     let twist = evaluate(&model, &twist, q, qd);
-    let recursive = evaluate(&model, &recursive, q, qd);
+    let by_u = evaluate(&model, &by_u, q, qd);
+    let by_cross_products = evaluate(&model, &by_cross_products, q, qd);
     for (name, got) in [
         ("the twist's derivative", &twist),
-        ("recursive", &recursive),
+        ("the outward pass by U", &by_u),
+        ("the outward pass by cross products", &by_cross_products),
     ] {
         let err = max_abs(&(got - &want));
         prop_assert!(
@@ -44,11 +47,13 @@ fn check(spec: &RobotSpec, q: &[f64], qd: &[f64]) -> Result<(), TestCaseError> {
             "{name}: J̇ q̇ off by {err:e}\n got {got}\nwant {want}"
         );
     }
-    let apart = max_abs(&(&twist - &recursive));
-    prop_assert!(
-        apart <= 1e-12 * scale,
-        "the two derivations differ by {apart:e}"
-    );
+    for other in [&by_u, &by_cross_products] {
+        let apart = max_abs(&(&twist - other));
+        prop_assert!(
+            apart <= 1e-12 * scale,
+            "the derivations differ by {apart:e}"
+        );
+    }
     Ok(())
 }
 
@@ -56,7 +61,7 @@ proptest! {
     #![proptest_config(ProptestConfig::with_cases(64))]
 
     #[test]
-    fn both_derivations_are_the_jacobians_rate_times_the_velocity(
+    fn every_derivation_is_the_jacobians_rate_times_the_velocity(
         (spec, (q, qd, _)) in robot_and_state(1..=7)
     ) {
         check(&spec, &q, &qd)?;
