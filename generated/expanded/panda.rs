@@ -2729,7 +2729,7 @@ impl ::dh_model::Robot<7> for Panda {
             || body::<Real, true>(q, qd, tau),
         )
     }
-    /// Straight-line code: 128 additions, 184 multiplications, 0 divisions, 0 square roots, 12 sines and cosines.
+    /// Straight-line code: 98 additions, 146 multiplications, 0 divisions, 0 square roots, 12 sines and cosines.
     #[inline]
     fn kinetic_energy<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -2763,68 +2763,48 @@ impl ::dh_model::Robot<7> for Panda {
             let k2: Value<Real, F> = Value::constant(0.384);
             let k3: Value<Real, F> = Value::constant(0.107);
             let k4: Value<Real, F> = Value::constant(0.088);
-            let k5: Value<Real, F> = Value::constant(0.004606581888605612);
-            let k6: Value<Real, F> = Value::constant(0.161197740512);
-            let k7: Value<Real, F> = Value::constant(0.040046415889728);
-            let k8: Value<Real, F> = Value::constant(0.067847924933728);
-            let k9: Value<Real, F> = Value::constant(0.028074933059552);
-            let k10: Value<Real, F> = Value::constant(0.09850206933);
-            let k11: Value<Real, F> = Value::constant(0.374644408005);
-            let k12: Value<Real, F> = Value::constant(0.19076837715);
-            let k13: Value<Real, F> = Value::constant(0.0019526775131380502);
-            let k14: Value<Real, F> = Value::constant(0.0387930745262698);
-            let k15: Value<Real, F> = Value::constant(0.0008222437886846352);
-            let k16: Value<Real, F> = Value::constant(1.7939475);
-            let k17: Value<Real, F> = Value::constant(0.05034347249);
-            let k18: Value<Real, F> = Value::constant(0.014653732538);
-            let k19: Value<Real, F> = Value::constant(0.047121686402);
-            let k20: Value<Real, F> = Value::constant(0.017527158935000002);
-            let k21: Value<Real, F> = Value::constant(0.023526756935);
-            let k22: Value<Real, F> = Value::constant(0.10024161669500001);
-            let k23: Value<Real, F> = Value::constant(0.005897280115119474);
-            let k24: Value<Real, F> = Value::constant(0.00005187945860934246);
-            let k25: Value<Real, F> = Value::constant(0.0000467845486573025);
-            let k26: Value<Real, F> = Value::constant(0.612973);
-            let k27: Value<Real, F> = Value::constant(0.0031274395439999996);
-            let k28: Value<Real, F> = Value::constant(0.007735484874);
-            let k29: Value<Real, F> = Value::constant(0.8332775);
-            let k30: Value<Real, F> = Value::constant(0.033394905366);
-            let k31: Value<Real, F> = Value::constant(0.367761);
-            let k32: Value<Real, F> = Value::constant(0.5);
-            let k33: Value<Real, F> = Value::constant(0.01026110182100817);
-            let k34: Value<Real, F> = Value::constant(0.00398335888393552);
-            let k35: Value<Real, F> = Value::constant(0.00850351162402155);
-            let k36: Value<Real, F> = Value::constant(0.0007689361029464);
-            let k37: Value<Real, F> = Value::constant(0.028124284712194955);
-            let k38: Value<Real, F> = Value::constant(0.026534991901690206);
-            let k39: Value<Real, F> = Value::constant(0.005487648106562256);
-            let k40: Value<Real, F> = Value::constant(0.05649492601407083);
-            let k41: Value<Real, F> = Value::constant(0.008248333140675744);
-            let k42: Value<Real, F> = Value::constant(0.004377257121839584);
-            let k43: Value<Real, F> = Value::constant(0.05287838199960611);
-            let k44: Value<Real, F> = Value::constant(0.01824920229252011);
-            let k45: Value<Real, F> = Value::constant(0.0016444875773692705);
-            let k46: Value<Real, F> = Value::constant(0.02771584317362585);
-            let k47: Value<Real, F> = Value::constant(0.03239943042445132);
-            let k48: Value<Real, F> = Value::constant(0.06767727025085991);
-            let k49: Value<Real, F> = Value::constant(0.0039053550262761003);
-            let k50: Value<Real, F> = Value::constant(0.0021640520520981297);
-            let k51: Value<Real, F> = Value::constant(0.0015152444733270301);
-            let k52: Value<Real, F> = Value::constant(0.03146037232526039);
-            let k53: Value<Real, F> = Value::constant(0.004600245517563105);
-            let k54: Value<Real, F> = Value::constant(0.03942757095803552);
-            let k55: Value<Real, F> = Value::constant(0.010869510762828563);
-            let k56: Value<Real, F> = Value::constant(0.001524110902883315);
-            let k57: Value<Real, F> = Value::constant(0.000093569097314605);
-            let k58: Value<Real, F> = Value::constant(0.01056776613310695);
-            let k59: Value<Real, F> = Value::constant(0.00010375891721868492);
-            let k60: Value<Real, F> = Value::constant(0.0024804603581707893);
-            let k61: Value<Real, F> = Value::constant(0.000844785780265778);
-            let k62: Value<Real, F> = Value::constant(0.014045526761273585);
-            let k63: Value<Real, F> = Value::constant(0.000395108718315752);
-            let k64: Value<Real, F> = Value::constant(0.000882995137616232);
-            let k65: Value<Real, F> = Value::constant(0.011624582982752355);
-            let k66: Value<Real, F> = Value::constant(0.004909651967360946);
+            let k5: Value<Real, F> = Value::constant(0.0186687242447032);
+            let k6: Value<Real, F> = Value::constant(0.216193915319552);
+            let k7: Value<Real, F> = Value::constant(0.008919761981448004);
+            let k8: Value<Real, F> = Value::constant(1.720683553603);
+            let k9: Value<Real, F> = Value::constant(0.49008027465000004);
+            let k10: Value<Real, F> = Value::constant(0.067870631425);
+            let k11: Value<Real, F> = Value::constant(0.014653732538);
+            let k12: Value<Real, F> = Value::constant(0.06883270556900001);
+            let k13: Value<Real, F> = Value::constant(0.16496755269500002);
+            let k14: Value<Real, F> = Value::constant(0.0031274395439999996);
+            let k15: Value<Real, F> = Value::constant(0.007735484874);
+            let k16: Value<Real, F> = Value::constant(0.5);
+            let k17: Value<Real, F> = Value::constant(1.0357790547533403);
+            let k18: Value<Real, F> = Value::constant(0.01026110182100817);
+            let k19: Value<Real, F> = Value::constant(0.0007689361029464);
+            let k20: Value<Real, F> = Value::constant(0.00398335888393552);
+            let k21: Value<Real, F> = Value::constant(0.9896232897634765);
+            let k22: Value<Real, F> = Value::constant(0.00012191242095074308);
+            let k23: Value<Real, F> = Value::constant(0.004377257121839584);
+            let k24: Value<Real, F> = Value::constant(0.005487648106562256);
+            let k25: Value<Real, F> = Value::constant(0.011595864095166067);
+            let k26: Value<Real, F> = Value::constant(0.12445520614822148);
+            let k27: Value<Real, F> = Value::constant(0.0016444875773692705);
+            let k28: Value<Real, F> = Value::constant(0.13876407268546087);
+            let k29: Value<Real, F> = Value::constant(0.540829284939183);
+            let k30: Value<Real, F> = Value::constant(0.0039053550262761003);
+            let k31: Value<Real, F> = Value::constant(0.6325240572528141);
+            let k32: Value<Real, F> = Value::constant(0.0021640520520981297);
+            let k33: Value<Real, F> = Value::constant(0.0015152444733270301);
+            let k34: Value<Real, F> = Value::constant(0.004600245517563105);
+            let k35: Value<Real, F> = Value::constant(0.02423084713388208);
+            let k36: Value<Real, F> = Value::constant(0.02713315926393551);
+            let k37: Value<Real, F> = Value::constant(0.005511034382675315);
+            let k38: Value<Real, F> = Value::constant(0.000093569097314605);
+            let k39: Value<Real, F> = Value::constant(0.030389507210667303);
+            let k40: Value<Real, F> = Value::constant(0.00010375891721868492);
+            let k41: Value<Real, F> = Value::constant(0.0008841235305078014);
+            let k42: Value<Real, F> = Value::constant(0.000395108718315752);
+            let k43: Value<Real, F> = Value::constant(0.000882995137616232);
+            let k44: Value<Real, F> = Value::constant(0.004909651967360946);
+            let k45: Value<Real, F> = Value::constant(0.000844785780265778);
+            let k46: Value<Real, F> = Value::constant(0.00242094377852123);
             let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6), (s7, c7)] = ::dh_model::__private::sin_cos([
                 q2,
                 q3,
@@ -2860,44 +2840,36 @@ impl ::dh_model::Robot<7> for Panda {
             let x25 = x18 + k2 * x6 - k0 * x7;
             let x26 = c5 * x23 - s5 * x25;
             let x27 = s5 * x23 + c5 * x25;
-            let x28 = (x27 * x27).value();
-            let x29 = s6 * x24 + c6 * x26;
-            let x30 = c6 * x24 - s6 * x26;
-            let x31 = k3 * x14 - x29;
-            let x32 = k4 * x14 - x30;
-            let x33 = k3 * x12 - k4 * x13 - x27;
-            let x34 = s7 * x33 + c7 * x31;
-            let x35 = c7 * x33 - s7 * x31;
-            let kinetic = k5 * (qd1 * qd1) + k6 * (x4 * x4 + x3 * x3)
-                - x4 * (k7 * x5 + k8 * x4) - x3 * (k8 * x3 - k9 * x5)
-                + x21 * (k10 * x7 - k11 * x8) + x18 * (k11 * x6 - k12 * x7)
-                - x22 * (k10 * x6 - k12 * x8) - x8 * (k13 * x6 - k14 * x8 + k15 * x7)
-                + k16 * (x18 * x18 + x21 * x21 + x22 * x22)
-                + x24 * (k17 * x9 + k18 * x10) - (k19 * x10 - k17 * x11) * x26
-                + (k20 * x13 - k21 * x14) * x29 + (k20 * x12 - k22 * x14) * x30
-                + x14 * (k23 * x14 + k24 * x12 + k25 * x13)
-                - x27 * (k18 * x11 + k19 * x9 + k21 * x12 - k22 * x13)
-                + k26 * (x24 * x24 + x26 * x26 + x28) - x32 * (k27 * x15 - k28 * x16)
-                + k29 * (x28 + x29 * x29 + x30 * x30) - (k30 * x16 - k27 * x17) * x34
-                - (k30 * x15 - k28 * x17) * x35
-                + k31 * (x32 * x32 + x34 * x34 + x35 * x35)
-                - k32
-                    * (x1 * (k33 * qd2 + k34 * x2 - k35 * x1)
-                        + x2 * (k36 * qd2 + k34 * x1 - k37 * x2)
-                        - qd2 * (k38 * qd2 - k33 * x1 - k36 * x2)
-                        - x3 * (k39 * x5 + k40 * x3 + k41 * x4)
-                        - x4 * (k41 * x3 - k42 * x5 + k43 * x4)
-                        - x5 * (k44 * x5 + k39 * x3 - k42 * x4)
-                        + x7 * (k45 * x8 + k46 * x6 - k47 * x7)
-                        - x6 * (k48 * x6 - k49 * x8 - k46 * x7)
-                        + x10 * (k50 * x11 + k51 * x9 - k52 * x10)
-                        - x9 * (k53 * x11 + k54 * x9 - k51 * x10)
-                        - x11 * (k55 * x11 + k53 * x9 - k50 * x10)
-                        + x13 * (k56 * x12 - k57 * x14 - k58 * x13)
-                        - x12 * (k59 * x14 + k60 * x12 - k56 * x13)
-                        - x15 * (k61 * x17 + k62 * x15 + k63 * x16)
-                        - x16 * (k63 * x15 - k64 * x17 + k65 * x16)
-                        - x17 * (k66 * x17 + k61 * x15 - k64 * x16));
+            let x28 = s6 * x24 + c6 * x26;
+            let x29 = c6 * x24 - s6 * x26;
+            let x30 = k3 * x14 - x28;
+            let x31 = k3 * x12 - k4 * x13 - x27;
+            let kinetic = k5 * (qd1 * qd1) + x5 * (k6 * x3 - k7 * x4)
+                + x18 * (k8 * x6 - k9 * x7) - x8 * (k8 * x21 - k9 * x22)
+                + x24 * (k10 * x9 + k11 * x10) - x27 * (k12 * x12 - k13 * x13)
+                + x11 * (k10 * x26 - k11 * x27)
+                - (k4 * x14 - x29) * (k14 * x15 - k15 * x16)
+                - x14 * (k12 * x28 + k13 * x29)
+                + x17 * (k14 * (s7 * x31 + c7 * x30) + k15 * (c7 * x31 - s7 * x30))
+                + k16
+                    * (qd2 * (k17 * qd2 - k18 * x1 - k19 * x2)
+                        - x2 * (k19 * qd2 + k20 * x1)
+                        - x1 * (k18 * qd2 + k20 * x2 - k21 * x1)
+                        + x4 * (k22 * x3 - k23 * x5)
+                        + x3 * (k24 * x5 + k25 * x3 + k22 * x4)
+                        + x5 * (k26 * x5 + k24 * x3 - k23 * x4)
+                        - x7 * (k27 * x8 + k28 * x6)
+                        + x6 * (k29 * x6 - k30 * x8 - k28 * x7)
+                        - x8 * (k30 * x6 - k31 * x8 + k27 * x7)
+                        - x10 * (k32 * x11 + k33 * x9)
+                        + x9 * (k34 * x11 + k35 * x9 - k33 * x10)
+                        + x11 * (k36 * x11 + k34 * x9 - k32 * x10)
+                        - x13 * (k37 * x12 - k38 * x14)
+                        + x14 * (k39 * x14 + k40 * x12 + k38 * x13)
+                        - x12 * (k41 * x12 - k40 * x14 + k37 * x13)
+                        + x16 * (k42 * x15 - k43 * x17)
+                        + x17 * (k44 * x17 + k45 * x15 - k43 * x16)
+                        + x15 * (k45 * x17 + k46 * x15 + k42 * x16));
             kinetic.get()
         }
         ::dh_model::__private::dispatch::<

@@ -491,7 +491,7 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
             || body::<Real, true>(q, qd, tau),
         )
     }
-    /// Straight-line code: 5 additions, 10 multiplications, 0 divisions, 0 square roots, 2 sines and cosines.
+    /// Straight-line code: 3 additions, 6 multiplications, 0 divisions, 0 square roots, 1 sines and cosines.
     #[inline]
     fn kinetic_energy<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -503,16 +503,12 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
         let q2: Value<Real, F> = Value(q[1]);
         let qd1: Value<Real, F> = Value(qd[0]);
         let qd2: Value<Real, F> = Value(qd[1]);
-        let k0: Value<Real, F> = Value::constant(0.00043354752000000004);
-        let k1: Value<Real, F> = Value::constant(0.0008258048);
-        let k2: Value<Real, F> = Value::constant(0.000614321352);
-        let k3: Value<Real, F> = Value::constant(0.0014245132799999998);
-        let [(s2, c2)] = ::dh_model::__private::sin_cos([q2]);
-        let x1 = qd1 * s2;
-        let x2 = qd1 + qd2;
-        let x3 = qd1 * c2;
-        let kinetic = k0 * (qd1 * qd1) + k1 * (x1 * x1 + x3 * x3)
-            + x2 * (k2 * x2 + k3 * x3);
+        let k0: Value<Real, F> = Value::constant(0.00125935232);
+        let k1: Value<Real, F> = Value::constant(0.000614321352);
+        let k2: Value<Real, F> = Value::constant(0.0014245132799999998);
+        let c2 = q2.cos();
+        let x1 = qd1 + qd2;
+        let kinetic = k0 * (qd1 * qd1) + x1 * (k1 * x1 + k2 * (qd1 * c2));
         kinetic.get()
     }
     /// Straight-line code: 2 additions, 2 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.

@@ -539,7 +539,7 @@ impl ::dh_model::Robot<2> for Paper2R {
             || body::<Real, true>(q, qd, tau),
         )
     }
-    /// Straight-line code: 6 additions, 11 multiplications, 0 divisions, 0 square roots, 2 sines and cosines.
+    /// Straight-line code: 4 additions, 7 multiplications, 0 divisions, 0 square roots, 2 sines and cosines.
     #[inline]
     fn kinetic_energy<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -551,17 +551,13 @@ impl ::dh_model::Robot<2> for Paper2R {
         let q2: Value<Real, F> = Value(q[1]);
         let qd1: Value<Real, F> = Value(qd[0]);
         let qd2: Value<Real, F> = Value(qd[1]);
-        let k0: Value<Real, F> = Value::constant(0.00059608623285);
-        let k1: Value<Real, F> = Value::constant(0.0008000000000000001);
-        let k2: Value<Real, F> = Value::constant(0.000801646165);
+        let k0: Value<Real, F> = Value::constant(0.000801646165);
+        let k1: Value<Real, F> = Value::constant(0.00139608623285);
+        let k2: Value<Real, F> = Value::constant(0.00150664);
         let k3: Value<Real, F> = Value::constant(0.0003824800000000001);
-        let k4: Value<Real, F> = Value::constant(0.00150664);
         let [(s2, c2)] = ::dh_model::__private::sin_cos([q2]);
         let x1 = qd1 + qd2;
-        let x2 = qd1 * s2;
-        let x3 = qd1 * c2;
-        let kinetic = k0 * (qd1 * qd1) + k1 * (x2 * x2 + x3 * x3)
-            + x1 * (k2 * x1 + k3 * x2 + k4 * x3);
+        let kinetic = k0 * (x1 * x1) + qd1 * (k1 * qd1 + x1 * (k2 * c2 + k3 * s2));
         kinetic.get()
     }
     /// Straight-line code: 4 additions, 4 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.

@@ -691,7 +691,7 @@ impl ::dh_model::Robot<3> for Planar3R {
             || body::<Real, true>(q, qd, tau),
         )
     }
-    /// Straight-line code: 13 additions, 17 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
+    /// Straight-line code: 8 additions, 12 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
     #[inline]
     fn kinetic_energy<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -712,18 +712,17 @@ impl ::dh_model::Robot<3> for Planar3R {
             let qd1: Value<Real, F> = Value(qd[0]);
             let qd2: Value<Real, F> = Value(qd[1]);
             let qd3: Value<Real, F> = Value(qd[2]);
-            let k0: Value<Real, F> = Value::constant(0.125);
-            let k1: Value<Real, F> = Value::constant(0.5);
+            let k0: Value<Real, F> = Value::constant(1.125);
+            let k1: Value<Real, F> = Value::constant(0.625);
+            let k2: Value<Real, F> = Value::constant(1.5);
+            let k3: Value<Real, F> = Value::constant(0.125);
+            let k4: Value<Real, F> = Value::constant(0.5);
             let [(s2, c2), (s3, c3)] = ::dh_model::__private::sin_cos([q2, q3]);
             let x1 = qd1 + qd2;
             let x2 = qd3 + x1;
-            let x3 = qd1 * s2;
-            let x4 = qd1 * c2;
-            let x5 = x1 + x4;
-            let x6 = c3 * x3 + s3 * x5;
-            let x7 = c3 * x5 - s3 * x3;
-            let kinetic = k0 * (qd1 * qd1 + x1 * x1 + x2 * x2)
-                + k1 * (x1 * x4 + (x3 * x3 + x4 * x4) + x2 * x7 + (x6 * x6 + x7 * x7));
+            let x3 = qd1 * c2;
+            let kinetic = k0 * (qd1 * qd1) + x1 * (k1 * x1 + k2 * x3)
+                + x2 * (k3 * x2 + k4 * (c3 * (x1 + x3) - s3 * (qd1 * s2)));
             kinetic.get()
         }
         ::dh_model::__private::dispatch::<

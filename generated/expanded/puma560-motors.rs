@@ -1776,7 +1776,7 @@ impl ::dh_model::Robot<6> for Puma560Motors {
             || body::<Real, true>(q, qd, tau),
         )
     }
-    /// Straight-line code: 73 additions, 115 multiplications, 0 divisions, 0 square roots, 10 sines and cosines.
+    /// Straight-line code: 50 additions, 83 multiplications, 0 divisions, 0 square roots, 8 sines and cosines.
     #[inline]
     fn kinetic_energy<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -1796,7 +1796,6 @@ impl ::dh_model::Robot<6> for Puma560Motors {
             let q3: Value<Real, F> = Value(q[2]);
             let q4: Value<Real, F> = Value(q[3]);
             let q5: Value<Real, F> = Value(q[4]);
-            let q6: Value<Real, F> = Value(q[5]);
             let qd1: Value<Real, F> = Value(qd[0]);
             let qd2: Value<Real, F> = Value(qd[1]);
             let qd3: Value<Real, F> = Value(qd[2]);
@@ -1806,45 +1805,36 @@ impl ::dh_model::Robot<6> for Puma560Motors {
             let k0: Value<Real, F> = Value::constant(0.4318);
             let k1: Value<Real, F> = Value::constant(0.15005);
             let k2: Value<Real, F> = Value::constant(0.0203);
-            let k3: Value<Real, F> = Value::constant(0.567014984321);
+            let k3: Value<Real, F> = Value::constant(1.9687861271335003);
             let k4: Value<Real, F> = Value::constant(1.1624074225);
             let k5: Value<Real, F> = Value::constant(0.288436665969);
             let k6: Value<Real, F> = Value::constant(0.09539531306184);
             let k7: Value<Real, F> = Value::constant(0.08535314582850001);
             let k8: Value<Real, F> = Value::constant(0.09703225283400002);
-            let k9: Value<Real, F> = Value::constant(0.00065);
-            let k10: Value<Real, F> = Value::constant(0.06767999999999999);
-            let k11: Value<Real, F> = Value::constant(0.336);
-            let k12: Value<Real, F> = Value::constant(0.0002);
-            let k13: Value<Real, F> = Value::constant(0.00104801);
-            let k14: Value<Real, F> = Value::constant(0.1450848);
-            let k15: Value<Real, F> = Value::constant(2.4);
-            let k16: Value<Real, F> = Value::constant(0.18645124000000002);
-            let k17: Value<Real, F> = Value::constant(0.00002);
-            let k18: Value<Real, F> = Value::constant(0.00015);
-            let k19: Value<Real, F> = Value::constant(0.015579999999999998);
-            let k20: Value<Real, F> = Value::constant(0.5);
-            let k21: Value<Real, F> = Value::constant(0.090474288);
-            let k22: Value<Real, F> = Value::constant(0.620084);
-            let k23: Value<Real, F> = Value::constant(0.269178);
-            let k24: Value<Real, F> = Value::constant(0.023751);
-            let k25: Value<Real, F> = Value::constant(0.0070992);
-            let k26: Value<Real, F> = Value::constant(1.0311851499999998);
-            let k27: Value<Real, F> = Value::constant(1.50501635);
-            let k28: Value<Real, F> = Value::constant(0.013454288);
-            let k29: Value<Real, F> = Value::constant(0.0047376);
-            let k30: Value<Real, F> = Value::constant(0.10951999999999999);
-            let k31: Value<Real, F> = Value::constant(0.41);
-            let k32: Value<Real, F> = Value::constant(0.00012108);
-            let k33: Value<Real, F> = Value::constant(0.17);
-            let k34: Value<Real, F> = Value::constant(0.0028799999999999997);
-            let k35: Value<Real, F> = Value::constant(0.045);
-            let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::__private::sin_cos([
+            let k9: Value<Real, F> = Value::constant(0.0007999999999999999);
+            let k10: Value<Real, F> = Value::constant(0.00014999999999999996);
+            let k11: Value<Real, F> = Value::constant(0.00032108);
+            let k12: Value<Real, F> = Value::constant(0.8913300000000002);
+            let k13: Value<Real, F> = Value::constant(0.025374999999999998);
+            let k14: Value<Real, F> = Value::constant(0.00012108);
+            let k15: Value<Real, F> = Value::constant(0.00002);
+            let k16: Value<Real, F> = Value::constant(0.5);
+            let k17: Value<Real, F> = Value::constant(0.023751);
+            let k18: Value<Real, F> = Value::constant(0.0070992);
+            let k19: Value<Real, F> = Value::constant(0.6903913435);
+            let k20: Value<Real, F> = Value::constant(1.6018612020000005);
+            let k21: Value<Real, F> = Value::constant(1.748114002);
+            let k22: Value<Real, F> = Value::constant(0.0047376);
+            let k23: Value<Real, F> = Value::constant(0.011273199000000001);
+            let k24: Value<Real, F> = Value::constant(0.35865007050000003);
+            let k25: Value<Real, F> = Value::constant(0.32511984550000006);
+            let k26: Value<Real, F> = Value::constant(0.011273199);
+            let k27: Value<Real, F> = Value::constant(0.0028799999999999997);
+            let [(s2, c2), (s3, c3), (s4, c4), (s5, c5)] = ::dh_model::__private::sin_cos([
                 q2,
                 q3,
                 q4,
                 q5,
-                q6,
             ]);
             let x1 = qd1 * s2;
             let x2 = qd1 * c2;
@@ -1854,42 +1844,28 @@ impl ::dh_model::Robot<6> for Puma560Motors {
             let x6 = x4 - s3 * x1;
             let x7 = qd2 + qd3;
             let x8 = c4 * x5 - x7 * s4;
-            let x9 = x7 * c4 + s4 * x5;
-            let x10 = qd4 + x6;
-            let x11 = s5 * x10 + c5 * x8;
-            let x12 = c5 * x10 - s5 * x8;
-            let x13 = qd5 + x9;
-            let x14 = c6 * x11 - s6 * x13;
-            let x15 = c6 * x13 + s6 * x11;
-            let x16 = qd6 + x12;
-            let x17 = k0 * qd2 - k1 * x1;
-            let x18 = k1 * x4 + s3 * x17;
-            let x19 = k1 * x3 - c3 * x17;
-            let x20 = k0 * x7 - x18;
-            let x21 = k2 * x7 - x19;
-            let x22 = k2 * x6 + k0 * (x2 - x5);
-            let x23 = c4 * x20 - s4 * x22;
-            let x24 = c4 * x22 + s4 * x20;
-            let x25 = (x24 * x24).value();
-            let x26 = c5 * x23 - s5 * x21;
-            let x27 = c5 * x21 + s5 * x23;
-            let x28 = (x27 * x27).value();
-            let x29 = c6 * x26 - s6 * x24;
-            let x30 = c6 * x24 + s6 * x26;
+            let x9 = qd4 + x6;
+            let x10 = s5 * x9 + c5 * x8;
+            let x11 = qd5 + x7 * c4 + s4 * x5;
+            let x12 = qd6 + c5 * x9 - s5 * x8;
+            let x13 = k0 * qd2 - k1 * x1;
+            let x14 = k1 * x4 + s3 * x13;
+            let x15 = k1 * x3 - c3 * x13;
+            let x16 = k0 * x7 - x14;
+            let x17 = k2 * x6 + k0 * (x2 - x5);
             let kinetic = k3 * (qd1 * qd1) + k4 * (qd2 * qd2) + k5 * (qd3 * qd3)
-                + k6 * (qd4 * qd4) + k7 * (qd5 * qd5) + k8 * (qd6 * qd6)
-                + k9 * (x10 * x10) + x18 * (k10 * x6 - k11 * x7) + k12 * (x13 * x13)
-                + k13 * (x8 * x8 + x9 * x9) - x5 * (k14 * x2 - k10 * x19)
-                + k15 * (k16 * (x2 * x2) + x18 * x18 + x19 * x19) + k17 * (x16 * x16)
-                + k18 * (x11 * x11 + x12 * x12) + k19 * (x9 * x23 - x8 * x24)
-                + k20
-                    * (k21 * (x5 * x5) + qd2 * (k22 * qd2 - k23 * x1 - k24 * x2)
-                        - x1 * (k23 * qd2 + k25 * x2 - k26 * x1)
-                        - x2 * (k24 * qd2 + k25 * x1 - k27 * x2)
-                        + x6 * (k28 * x6 - k29 * x7) - x7 * (k29 * x6 - k30 * x7))
-                + k31 * (x21 * x21 + x23 * x23 + x25) + k32 * (x14 * x14 + x15 * x15)
-                + k33 * (x25 + x26 * x26 + x28) + k34 * (x15 * x29 - x14 * x30)
-                + k35 * (x28 + x29 * x29 + x30 * x30);
+                + k6 * (qd4 * qd4) + k7 * (qd5 * qd5) + k8 * (qd6 * qd6) + k9 * (x9 * x9)
+                + k10 * (x8 * x8) + k11 * (x11 * x11) - k0 * (x2 * (k12 * x5 - k13 * x6))
+                - x7 * (k12 * x14 + k13 * x15) + k14 * (x10 * x10) + k15 * (x12 * x12)
+                - k16
+                    * (x2 * (k17 * qd2 + k18 * x1)
+                        + x1 * (k19 * qd2 + k20 * x1 + k18 * x2)
+                        - qd2 * (k21 * qd2 - k19 * x1 - k17 * x2)
+                        + x6 * (k22 * x7 + k23 * x5) + x7 * (k22 * x6 - k24 * x7)
+                        - x5 * (k25 * x5 - k26 * x6))
+                + k27
+                    * (x11 * (c5 * (c4 * x16 - s4 * x17) - s5 * (k2 * x7 - x15))
+                        - x10 * (c4 * x17 + s4 * x16));
             kinetic.get()
         }
         ::dh_model::__private::dispatch::<

@@ -1708,7 +1708,7 @@ impl ::dh_model::Robot<6> for Puma560 {
             || body::<Real, true>(q, qd, tau),
         )
     }
-    /// Straight-line code: 68 additions, 105 multiplications, 0 divisions, 0 square roots, 10 sines and cosines.
+    /// Straight-line code: 45 additions, 73 multiplications, 0 divisions, 0 square roots, 8 sines and cosines.
     #[inline]
     fn kinetic_energy<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -1728,7 +1728,6 @@ impl ::dh_model::Robot<6> for Puma560 {
             let q3: Value<Real, F> = Value(q[2]);
             let q4: Value<Real, F> = Value(q[3]);
             let q5: Value<Real, F> = Value(q[4]);
-            let q6: Value<Real, F> = Value(q[5]);
             let qd1: Value<Real, F> = Value(qd[0]);
             let qd2: Value<Real, F> = Value(qd[1]);
             let qd3: Value<Real, F> = Value(qd[2]);
@@ -1738,40 +1737,31 @@ impl ::dh_model::Robot<6> for Puma560 {
             let k0: Value<Real, F> = Value::constant(0.4318);
             let k1: Value<Real, F> = Value::constant(0.15005);
             let k2: Value<Real, F> = Value::constant(0.0203);
-            let k3: Value<Real, F> = Value::constant(0.175);
-            let k4: Value<Real, F> = Value::constant(0.00065);
-            let k5: Value<Real, F> = Value::constant(0.06767999999999999);
-            let k6: Value<Real, F> = Value::constant(0.336);
-            let k7: Value<Real, F> = Value::constant(0.0002);
-            let k8: Value<Real, F> = Value::constant(0.00104801);
-            let k9: Value<Real, F> = Value::constant(0.1450848);
-            let k10: Value<Real, F> = Value::constant(2.4);
-            let k11: Value<Real, F> = Value::constant(0.18645124000000002);
-            let k12: Value<Real, F> = Value::constant(0.00002);
-            let k13: Value<Real, F> = Value::constant(0.00015);
-            let k14: Value<Real, F> = Value::constant(0.015579999999999998);
-            let k15: Value<Real, F> = Value::constant(0.5);
-            let k16: Value<Real, F> = Value::constant(0.090474288);
-            let k17: Value<Real, F> = Value::constant(0.620084);
-            let k18: Value<Real, F> = Value::constant(0.269178);
-            let k19: Value<Real, F> = Value::constant(0.023751);
-            let k20: Value<Real, F> = Value::constant(0.0070992);
-            let k21: Value<Real, F> = Value::constant(1.0311851499999998);
-            let k22: Value<Real, F> = Value::constant(1.50501635);
-            let k23: Value<Real, F> = Value::constant(0.013454288);
-            let k24: Value<Real, F> = Value::constant(0.0047376);
-            let k25: Value<Real, F> = Value::constant(0.10951999999999999);
-            let k26: Value<Real, F> = Value::constant(0.41);
-            let k27: Value<Real, F> = Value::constant(0.00012108);
-            let k28: Value<Real, F> = Value::constant(0.17);
-            let k29: Value<Real, F> = Value::constant(0.0028799999999999997);
-            let k30: Value<Real, F> = Value::constant(0.045);
-            let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::__private::sin_cos([
+            let k3: Value<Real, F> = Value::constant(1.5767711428125002);
+            let k4: Value<Real, F> = Value::constant(0.0007999999999999999);
+            let k5: Value<Real, F> = Value::constant(0.00014999999999999996);
+            let k6: Value<Real, F> = Value::constant(0.00032108);
+            let k7: Value<Real, F> = Value::constant(0.8913300000000002);
+            let k8: Value<Real, F> = Value::constant(0.025374999999999998);
+            let k9: Value<Real, F> = Value::constant(0.00012108);
+            let k10: Value<Real, F> = Value::constant(0.00002);
+            let k11: Value<Real, F> = Value::constant(0.5);
+            let k12: Value<Real, F> = Value::constant(0.023751);
+            let k13: Value<Real, F> = Value::constant(0.0070992);
+            let k14: Value<Real, F> = Value::constant(0.6903913435);
+            let k15: Value<Real, F> = Value::constant(1.6018612020000005);
+            let k16: Value<Real, F> = Value::constant(1.748114002);
+            let k17: Value<Real, F> = Value::constant(0.0047376);
+            let k18: Value<Real, F> = Value::constant(0.011273199000000001);
+            let k19: Value<Real, F> = Value::constant(0.35865007050000003);
+            let k20: Value<Real, F> = Value::constant(0.32511984550000006);
+            let k21: Value<Real, F> = Value::constant(0.011273199);
+            let k22: Value<Real, F> = Value::constant(0.0028799999999999997);
+            let [(s2, c2), (s3, c3), (s4, c4), (s5, c5)] = ::dh_model::__private::sin_cos([
                 q2,
                 q3,
                 q4,
                 q5,
-                q6,
             ]);
             let x1 = qd1 * s2;
             let x2 = qd1 * c2;
@@ -1781,40 +1771,27 @@ impl ::dh_model::Robot<6> for Puma560 {
             let x6 = x4 - s3 * x1;
             let x7 = qd2 + qd3;
             let x8 = c4 * x5 - x7 * s4;
-            let x9 = x7 * c4 + s4 * x5;
-            let x10 = qd4 + x6;
-            let x11 = s5 * x10 + c5 * x8;
-            let x12 = c5 * x10 - s5 * x8;
-            let x13 = qd5 + x9;
-            let x14 = c6 * x11 - s6 * x13;
-            let x15 = c6 * x13 + s6 * x11;
-            let x16 = qd6 + x12;
-            let x17 = k0 * qd2 - k1 * x1;
-            let x18 = k1 * x4 + s3 * x17;
-            let x19 = k1 * x3 - c3 * x17;
-            let x20 = k0 * x7 - x18;
-            let x21 = k2 * x7 - x19;
-            let x22 = k2 * x6 + k0 * (x2 - x5);
-            let x23 = c4 * x20 - s4 * x22;
-            let x24 = c4 * x22 + s4 * x20;
-            let x25 = (x24 * x24).value();
-            let x26 = c5 * x23 - s5 * x21;
-            let x27 = c5 * x21 + s5 * x23;
-            let x28 = (x27 * x27).value();
-            let x29 = c6 * x26 - s6 * x24;
-            let x30 = c6 * x24 + s6 * x26;
-            let kinetic = k3 * (qd1 * qd1) + k4 * (x10 * x10) + x18 * (k5 * x6 - k6 * x7)
-                + k7 * (x13 * x13) + k8 * (x8 * x8 + x9 * x9) - x5 * (k9 * x2 - k5 * x19)
-                + k10 * (k11 * (x2 * x2) + x18 * x18 + x19 * x19) + k12 * (x16 * x16)
-                + k13 * (x11 * x11 + x12 * x12) + k14 * (x9 * x23 - x8 * x24)
-                + k15
-                    * (k16 * (x5 * x5) + qd2 * (k17 * qd2 - k18 * x1 - k19 * x2)
-                        - x1 * (k18 * qd2 + k20 * x2 - k21 * x1)
-                        - x2 * (k19 * qd2 + k20 * x1 - k22 * x2)
-                        + x6 * (k23 * x6 - k24 * x7) - x7 * (k24 * x6 - k25 * x7))
-                + k26 * (x21 * x21 + x23 * x23 + x25) + k27 * (x14 * x14 + x15 * x15)
-                + k28 * (x25 + x26 * x26 + x28) + k29 * (x15 * x29 - x14 * x30)
-                + k30 * (x28 + x29 * x29 + x30 * x30);
+            let x9 = qd4 + x6;
+            let x10 = s5 * x9 + c5 * x8;
+            let x11 = qd5 + x7 * c4 + s4 * x5;
+            let x12 = qd6 + c5 * x9 - s5 * x8;
+            let x13 = k0 * qd2 - k1 * x1;
+            let x14 = k1 * x4 + s3 * x13;
+            let x15 = k1 * x3 - c3 * x13;
+            let x16 = k0 * x7 - x14;
+            let x17 = k2 * x6 + k0 * (x2 - x5);
+            let kinetic = k3 * (qd1 * qd1) + k4 * (x9 * x9) + k5 * (x8 * x8)
+                + k6 * (x11 * x11) - k0 * (x2 * (k7 * x5 - k8 * x6))
+                - x7 * (k7 * x14 + k8 * x15) + k9 * (x10 * x10) + k10 * (x12 * x12)
+                - k11
+                    * (x2 * (k12 * qd2 + k13 * x1)
+                        + x1 * (k14 * qd2 + k15 * x1 + k13 * x2)
+                        - qd2 * (k16 * qd2 - k14 * x1 - k12 * x2)
+                        + x6 * (k17 * x7 + k18 * x5) + x7 * (k17 * x6 - k19 * x7)
+                        - x5 * (k20 * x5 - k21 * x6))
+                + k22
+                    * (x11 * (c5 * (c4 * x16 - s4 * x17) - s5 * (k2 * x7 - x15))
+                        - x10 * (c4 * x17 + s4 * x16));
             kinetic.get()
         }
         ::dh_model::__private::dispatch::<

@@ -1565,7 +1565,7 @@ impl ::dh_model::Robot<6> for Stanford {
             || body::<Real, true>(q, qd, tau),
         )
     }
-    /// Straight-line code: 65 additions, 100 multiplications, 0 divisions, 0 square roots, 8 sines and cosines.
+    /// Straight-line code: 37 additions, 59 multiplications, 0 divisions, 0 square roots, 6 sines and cosines.
     #[inline]
     fn kinetic_energy<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -1585,7 +1585,6 @@ impl ::dh_model::Robot<6> for Stanford {
             let q3: Value<Real, F> = Value(q[2]);
             let q4: Value<Real, F> = Value(q[3]);
             let q5: Value<Real, F> = Value(q[4]);
-            let q6: Value<Real, F> = Value(q[5]);
             let qd1: Value<Real, F> = Value(qd[0]);
             let qd2: Value<Real, F> = Value(qd[1]);
             let qd3: Value<Real, F> = Value(qd[2]);
@@ -1594,40 +1593,26 @@ impl ::dh_model::Robot<6> for Stanford {
             let qd6: Value<Real, F> = Value(qd[5]);
             let k0: Value<Real, F> = Value::constant(0.154);
             let k1: Value<Real, F> = Value::constant(0.0203);
-            let k2: Value<Real, F> = Value::constant(0.18421661125);
-            let k3: Value<Real, F> = Value::constant(0.009);
-            let k4: Value<Real, F> = Value::constant(2.0790499999999996);
-            let k5: Value<Real, F> = Value::constant(27.39975);
-            let k6: Value<Real, F> = Value::constant(0.08627499999999999);
-            let k7: Value<Real, F> = Value::constant(91.66201981625);
-            let k8: Value<Real, F> = Value::constant(2.125);
-            let k9: Value<Real, F> = Value::constant(0.058320000000000004);
-            let k10: Value<Real, F> = Value::constant(0.09936);
-            let k11: Value<Real, F> = Value::constant(0.00015);
-            let k12: Value<Real, F> = Value::constant(0.35657999999999995);
-            let k13: Value<Real, F> = Value::constant(0.00189);
-            let k14: Value<Real, F> = Value::constant(0.0071452);
-            let k15: Value<Real, F> = Value::constant(0.54);
-            let k16: Value<Real, F> = Value::constant(0.6223035800000001);
-            let k17: Value<Real, F> = Value::constant(0.5);
-            let k18: Value<Real, F> = Value::constant(179.15618824999999);
-            let k19: Value<Real, F> = Value::constant(0.5562149249999999);
-            let k20: Value<Real, F> = Value::constant(0.007751382499989518);
-            let k21: Value<Real, F> = Value::constant(0.005365440000000001);
-            let k22: Value<Real, F> = Value::constant(0.01014112);
-            let k23: Value<Real, F> = Value::constant(0.00414928);
-            let k24: Value<Real, F> = Value::constant(0.20182427999999994);
-            let k25: Value<Real, F> = Value::constant(0.00106974);
-            let k26: Value<Real, F> = Value::constant(0.0004056699999999882);
-            let k27: Value<Real, F> = Value::constant(0.10241497499999996);
-            let k28: Value<Real, F> = Value::constant(0.315);
-            let k29: Value<Real, F> = Value::constant(0.79254);
-            let k30: Value<Real, F> = Value::constant(0.255);
-            let [(s2, c2), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::__private::sin_cos([
+            let k2: Value<Real, F> = Value::constant(2.2632666112499997);
+            let k3: Value<Real, F> = Value::constant(27.49911);
+            let k4: Value<Real, F> = Value::constant(0.13134099999999999);
+            let k5: Value<Real, F> = Value::constant(89.59216468499999);
+            let k6: Value<Real, F> = Value::constant(0.2791159665);
+            let k7: Value<Real, F> = Value::constant(0.0043331111499947585);
+            let k8: Value<Real, F> = Value::constant(0.10298677999999997);
+            let k9: Value<Real, F> = Value::constant(89.58849779615);
+            let k10: Value<Real, F> = Value::constant(0.005365440000000001);
+            let k11: Value<Real, F> = Value::constant(0.6238064150000001);
+            let k12: Value<Real, F> = Value::constant(3.2350000000000003);
+            let k13: Value<Real, F> = Value::constant(0.00015);
+            let k14: Value<Real, F> = Value::constant(0.00106974);
+            let k15: Value<Real, F> = Value::constant(0.622506415);
+            let k16: Value<Real, F> = Value::constant(0.29825999999999997);
+            let k17: Value<Real, F> = Value::constant(0.79443);
+            let [(s2, c2), (s4, c4), (s5, c5)] = ::dh_model::__private::sin_cos([
                 q2,
                 q4,
                 q5,
-                q6,
             ]);
             let x1 = qd1 * s2;
             let x2 = qd1 * c2;
@@ -1637,34 +1622,20 @@ impl ::dh_model::Robot<6> for Stanford {
             let x6 = s5 * x5 + c5 * x3;
             let x7 = c5 * x5 - s5 * x3;
             let x8 = qd5 - x4;
-            let x9 = c6 * x6 - s6 * x8;
-            let x10 = c6 * x8 + s6 * x6;
-            let x11 = qd6 + x7;
-            let x12 = q3 * x1;
-            let x13 = k0 * x2 - q3 * qd2;
-            let x14 = qd3 - k0 * x1;
-            let x15 = k1 * x2 - x13;
-            let x16 = k1 * x1 + x14;
-            let x17 = c4 * x12 - s4 * x15;
-            let x18 = s4 * x12 + c4 * x15;
-            let x19 = (x18 * x18).value();
-            let x20 = s5 * x16 + c5 * x17;
-            let x21 = c5 * x16 - s5 * x17;
-            let x22 = (x21 * x21).value();
-            let x23 = c6 * x20 - s6 * x18;
-            let x24 = c6 * x18 + s6 * x20;
-            let kinetic = k2 * (qd1 * qd1) + k3 * (qd2 * qd2) + k4 * (x2 * x2)
-                + x13 * (k5 * qd2 - k6 * x2) + x1 * (k7 * x1 - k5 * x12 + k6 * x14)
-                + k8 * (x12 * x12 + x13 * x13 + x14 * x14) - (k9 * x5 + k10 * x4) * x17
-                + k11 * (x11 * x11) + (k12 * x7 - k13 * x8) * x20
-                + x3 * (k14 * x3 + k9 * x16 - k10 * x18)
-                + k15 * (x16 * x16 + x17 * x17 + x19) + k16 * (x9 * x9 + x10 * x10)
-                + k17
-                    * (qd2 * (k18 * qd2 - k19 * x2) - x2 * (k19 * qd2 - k20 * x2)
-                        + x4 * (k21 * x5 + k22 * x4) + x5 * (k23 * x5 + k21 * x4)
-                        + x7 * (k24 * x7 - k25 * x8) - x8 * (k25 * x7 - k26 * x8))
-                + x6 * (k27 * x6 + k13 * x18 - k12 * x21) + k28 * (x19 + x20 * x20 + x22)
-                - k29 * (x10 * x23 - x9 * x24) + k30 * (x22 + x23 * x23 + x24 * x24);
+            let x9 = qd6 + x7;
+            let x10 = q3 * x1;
+            let x11 = k0 * x2 - q3 * qd2;
+            let x12 = qd3 - k0 * x1;
+            let x13 = k1 * x2 - x11;
+            let x14 = k1 * x1 + x12;
+            let x15 = c4 * x10 - s4 * x13;
+            let kinetic = k2 * (qd1 * qd1) + x11 * (k3 * qd2 - k4 * x2)
+                + qd2 * (k5 * qd2 - k6 * x2) - x2 * (k6 * qd2 - k7 * x2) + k8 * (x3 * x3)
+                + x1 * (k9 * x1 - k3 * x10 + k4 * x12) + x5 * (k8 * x5 + k10 * x4)
+                + k11 * (x6 * x6) + k12 * (x10 * x10 + x11 * x11 + x12 * x12)
+                + k13 * (x9 * x9) - x8 * (k14 * x7 - k15 * x8)
+                - k16 * (x3 * x14 - x5 * x15)
+                + k17 * (x6 * (s4 * x10 + c4 * x13) - x8 * (s5 * x14 + c5 * x15));
             kinetic.get()
         }
         ::dh_model::__private::dispatch::<

@@ -422,7 +422,7 @@ impl ::dh_model::Robot<2> for TwoLink {
             >::from_column_slice(&[qdd1.get(), qdd2.get()]),
         )
     }
-    /// Straight-line code: 5 additions, 9 multiplications, 0 divisions, 0 square roots, 2 sines and cosines.
+    /// Straight-line code: 3 additions, 6 multiplications, 0 divisions, 0 square roots, 1 sines and cosines.
     #[inline]
     fn kinetic_energy<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -434,13 +434,12 @@ impl ::dh_model::Robot<2> for TwoLink {
         let q2: Value<Real, F> = Value(q[1]);
         let qd1: Value<Real, F> = Value(qd[0]);
         let qd2: Value<Real, F> = Value(qd[1]);
-        let k0: Value<Real, F> = Value::constant(0.125);
-        let k1: Value<Real, F> = Value::constant(0.5);
-        let [(s2, c2)] = ::dh_model::__private::sin_cos([q2]);
-        let x1 = qd1 * s2;
-        let x2 = qd1 + qd2;
-        let x3 = qd1 * c2;
-        let kinetic = k0 * (qd1 * qd1 + x2 * x2) + k1 * (x2 * x3 + (x1 * x1 + x3 * x3));
+        let k0: Value<Real, F> = Value::constant(0.625);
+        let k1: Value<Real, F> = Value::constant(0.125);
+        let k2: Value<Real, F> = Value::constant(0.5);
+        let c2 = q2.cos();
+        let x1 = qd1 + qd2;
+        let kinetic = k0 * (qd1 * qd1) + x1 * (k1 * x1 + k2 * (qd1 * c2));
         kinetic.get()
     }
     /// Straight-line code: 0 additions, 0 multiplications, 0 divisions, 0 square roots, 0 sines and cosines.

@@ -365,6 +365,7 @@ impl Method {
         let christoffel = model.dof <= CHRISTOFFEL_MAX_JOINTS;
         match self {
             Method::GravityTorques => vec![model.gravity_from_potential().into()],
+            Method::KineticEnergy => vec![vec![model.kinetic_energy_regrouped()].into()],
             Method::JacobianDrift => vec![
                 model.jacobian_drift_recursive(false).into(),
                 model.jacobian_drift_recursive(true).into(),

@@ -13,6 +13,15 @@ impl Model {
         self.with_rotor_energy(links)
     }
 
+    /// `T(q, q̇)` on the regrouped parameters ([`super::parameters::regroup`]), the rotors'
+    /// included: the part of each link that regrouping moves to its parent, or for joint 1
+    /// drops, turns about the axis it is symmetric about, so its kinetic energy is unchanged
+    /// (or, for the base's share, zero), while the products it removes vanish from `T`.
+    pub fn kinetic_energy_regrouped(&mut self) -> Id {
+        let links = kinetic_energy(&mut self.graph, &self.dynamics, &self.inputs.qd);
+        self.with_rotor_energy(links)
+    }
+
     /// `U(q)`.
     pub fn potential_energy(&mut self) -> Id {
         if self.potential_energy.is_none() {
@@ -74,3 +83,7 @@ fn potential_energy(g: &mut Graph, chain: &Chain, poses: &Poses, gravity: [f64; 
     }
     g.sum(&total)
 }
+
+#[cfg(test)]
+#[path = "energy_tests.rs"]
+mod tests;

@@ -88,8 +88,10 @@ pub(super) fn joints(spec: &RobotSpec) -> Vec<Joint> {
 /// with the base and drops out. These are the regrouped (base) inertial parameters of Khalil
 /// and Gautier, and they make many products in the dynamics vanish.
 ///
-/// The energies are not invariant under dropping the base's share (it shifts `U` by a
-/// constant), so they keep the original parameters.
+/// The potential energy is not invariant under dropping the base's share (it shifts `U` by a
+/// constant), so it keeps the original parameters; the kinetic energy is (that share turns
+/// about the fixed axis it is symmetric about, with no energy), and has a regrouped
+/// derivation beside its own.
 pub(super) fn regroup(joints: &[Joint]) -> Vec<Joint> {
     let mut js = joints.to_vec();
     for j in (0..js.len()).rev() {

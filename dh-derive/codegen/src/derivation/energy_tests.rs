@@ -1,0 +1,38 @@
+//! Both derivations of the kinetic energy, each evaluated on the graph whether or not the
+//! emitter picks it, on random arms (revolute and prismatic joints, both conventions, rotors,
+//! a base and a tool): against the numeric model's (each link's energy from its centre of
+//! mass's velocity by its Jacobian, and the rotors'), which shares no code with the generator.
+
+use dh_model::NumericModel;
+use dh_model::arbitrary::robot_and_state;
+use proptest::prelude::*;
+
+use crate::derivation::Model;
+use crate::graph::{Var, VarKind};
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+
+    #[test]
+    fn both_kinetic_energies_are_the_numeric_models(
+        (spec, (q, qd, _)) in robot_and_state(1..=7)
+    ) {
+        let want = NumericModel::new(&spec).unwrap().kinetic_energy(&q, &qd);
+        let mut model = Model::new(&spec);
+        let links = model.kinetic_energy();
+        let regrouped = model.kinetic_energy_regrouped();
+        let values = model.graph.evaluate(&[links, regrouped], &|v: Var| match v.kind {
+            VarKind::Q => q[v.index],
+            VarKind::Qd => qd[v.index],
+            _ => f64::NAN,
+        });
+        // T is a sum of positive terms: its own size is its scale.
+        let scale = want.abs().max(1e-12);
+        for (name, got) in [("the spec's parameters", values[0]), ("regrouped", values[1])] {
+            prop_assert!(
+                (got - want).abs() <= 1e-12 * scale,
+                "{name}: T = {got:e}, want {want:e}"
+            );
+        }
+    }
+}
