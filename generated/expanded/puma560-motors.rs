@@ -1157,7 +1157,7 @@ impl ::dh_model::Robot<6> for Puma560Motors {
             || body::<Real, true>(q, qd),
         )
     }
-    /// Straight-line code: 10 additions, 16 multiplications, 0 divisions, 0 square roots, 8 sines and cosines.
+    /// Straight-line code: 8 additions, 14 multiplications, 0 divisions, 0 square roots, 8 sines and cosines.
     #[inline]
     fn gravity_torques<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -1176,11 +1176,10 @@ impl ::dh_model::Robot<6> for Puma560Motors {
             let q4: Value<Real, F> = Value(q[3]);
             let q5: Value<Real, F> = Value(q[4]);
             let k0: Value<Real, F> = Value::constant(0.028252799999999998);
-            let k1: Value<Real, F> = Value::constant(0.24892874999999998);
-            let k2: Value<Real, F> = Value::constant(5.2949475);
+            let k1: Value<Real, F> = Value::constant(0.24892875);
+            let k2: Value<Real, F> = Value::constant(8.743947300000002);
             let k3: Value<Real, F> = Value::constant(37.2347379);
             let k4: Value<Real, F> = Value::constant(1.024164);
-            let k5: Value<Real, F> = Value::constant(3.4489998000000006);
             let x1 = q2 + q3;
             let [(s2, c2), (s4, c4), (s5, c5), (s23, c23)] = ::dh_model::__private::sin_cos([
                 q2,
@@ -1190,12 +1189,12 @@ impl ::dh_model::Robot<6> for Puma560Motors {
             ]);
             let x2 = k0 * c5;
             let x3 = k0 * s5;
-            let x4 = k1 * c23 - k2 * s23;
-            let x5 = x2 * s23 + x3 * (c4 * c23);
+            let x4 = x2 * s23 + x3 * (c4 * c23);
             let g4 = x3 * (s4 * s23);
-            let g2 = k3 * c2 - k4 * s2 - k5 * s23 + x4 - x5;
-            let g3 = x4 - k5 * s23 - x5;
             let g5 = -x3 * c23 - x2 * (c4 * s23);
+            let x5 = k1 * c23 - k2 * s23;
+            let g2 = k3 * c2 - k4 * s2 + x5 - x4;
+            let g3 = x5 - x4;
             ::dh_model::nalgebra::SVector::<
                 Real,
                 6,

@@ -364,7 +364,10 @@ impl Method {
     pub(crate) fn alternatives(self, model: &mut Model) -> Vec<Derivation> {
         let christoffel = model.dof <= CHRISTOFFEL_MAX_JOINTS;
         match self {
-            Method::GravityTorques => vec![model.gravity_from_potential().into()],
+            Method::GravityTorques => vec![
+                model.gravity_from_potential().into(),
+                model.gravity_from_regrouped_potential().into(),
+            ],
             Method::KineticEnergy => vec![vec![model.kinetic_energy_regrouped()].into()],
             Method::JacobianDrift => vec![
                 model.jacobian_drift_recursive(false).into(),

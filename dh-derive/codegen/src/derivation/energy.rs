@@ -32,19 +32,32 @@ impl Model {
         self.potential_energy.expect("derived above")
     }
 
+    /// `G = ∂U/∂q` with `U` on the regrouped parameters, which is a constant below the spec's
+    /// (joint 1's dropped share does not move) that the gradient does not see.
+    pub fn gravity_from_regrouped_potential(&mut self) -> Vec<Id> {
+        let poses = self.poses();
+        let u = potential_energy(&mut self.graph, &self.dynamics, &poses, self.world_gravity);
+        gradient(&mut self.graph, u, self.dof)
+    }
+
     /// `G = ∂U/∂q`: another route to the gravity torques, cheaper for small planar arms.
     pub fn gravity_from_potential(&mut self) -> Vec<Id> {
         let u = self.potential_energy();
-        (0..self.dof)
-            .map(|index| {
-                let var = Var {
-                    kind: VarKind::Q,
-                    index,
-                };
-                self.graph.derivative(u, Direction::Partial(var))
-            })
-            .collect()
+        gradient(&mut self.graph, u, self.dof)
     }
+}
+
+/// `∂u/∂q`.
+fn gradient(g: &mut Graph, u: Id, dof: usize) -> Vec<Id> {
+    (0..dof)
+        .map(|index| {
+            let var = Var {
+                kind: VarKind::Q,
+                index,
+            };
+            g.derivative(u, Direction::Partial(var))
+        })
+        .collect()
 }
 
 /// `T = Σ m v·v / 2 + v·(ω × h) + ω·I_o ω / 2`, with the velocities of each joint frame's

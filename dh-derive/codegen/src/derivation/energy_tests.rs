@@ -1,4 +1,4 @@
-//! Both derivations of the kinetic energy, each evaluated on the graph whether or not the
+//! Both derivations of the kinetic energy, and both gradients of the potential energy, each evaluated on the graph whether or not the
 //! emitter picks it, on random arms (revolute and prismatic joints, both conventions, rotors,
 //! a base and a tool): against the numeric model's (each link's energy from its centre of
 //! mass's velocity by its Jacobian, and the rotors'), which shares no code with the generator.
@@ -33,6 +33,33 @@ proptest! {
                 (got - want).abs() <= 1e-12 * scale,
                 "{name}: T = {got:e}, want {want:e}"
             );
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+
+    /// Both gradients of the potential energy (the spec's parameters and the regrouped ones)
+    /// against the numeric model's gravity torques (a Newton–Euler pass at rest).
+    #[test]
+    fn both_potential_gradients_are_the_gravity_torques(
+        (spec, (q, _, _)) in robot_and_state(1..=7)
+    ) {
+        let numeric = NumericModel::new(&spec).unwrap();
+        let want = numeric.gravity_torques(&q);
+        let scale = dh_model::numeric::max_abs(&numeric.mass_matrix(&q)).max(1.0) * 10.0;
+        let mut model = Model::new(&spec);
+        let own = model.gravity_from_potential();
+        let regrouped = model.gravity_from_regrouped_potential();
+        for (name, ids) in [("the spec's parameters", own), ("regrouped", regrouped)] {
+            let got = model.graph.evaluate(&ids, &|v: Var| match v.kind {
+                VarKind::Q => q[v.index],
+                _ => f64::NAN,
+            });
+            for (g, w) in got.iter().zip(want.iter()) {
+                prop_assert!((g - w).abs() <= 1e-10 * scale, "{name}: G = {got:?}, want {want}");
+            }
         }
     }
 }
