@@ -11,18 +11,13 @@ use dh_model::{NumericModel, RobotSpec};
 use proptest::prelude::*;
 
 use crate::derivation::Model;
-use crate::graph::{Direction, Id, Var, VarKind};
+use crate::graph::{Direction, Id};
 use crate::method::{CHRISTOFFEL_MAX_JOINTS, Method};
 
 /// `ids` (n × n, row-major) at `(q, q̇)`.
 fn evaluate(model: &Model, ids: &[Id], q: &[f64], qd: &[f64]) -> DMatrix<f64> {
     let n = q.len();
-    let values = model.graph.evaluate(ids, &|v: Var| match v.kind {
-        VarKind::Q => q[v.index],
-        VarKind::Qd => qd[v.index],
-        _ => f64::NAN,
-    });
-    DMatrix::from_row_slice(n, n, &values)
+    DMatrix::from_row_slice(n, n, &model.values_at(ids, q, qd))
 }
 
 fn check(spec: &RobotSpec, q: &[f64], qd: &[f64]) -> Result<(), TestCaseError> {

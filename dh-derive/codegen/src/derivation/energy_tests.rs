@@ -1,14 +1,14 @@
-//! Both derivations of the kinetic energy, and both gradients of the potential energy, each evaluated on the graph whether or not the
-//! emitter picks it, on random arms (revolute and prismatic joints, both conventions, rotors,
-//! a base and a tool): against the numeric model's (each link's energy from its centre of
-//! mass's velocity by its Jacobian, and the rotors'), which shares no code with the generator.
+//! Both derivations of the kinetic energy and both gradients of the potential energy, each
+//! evaluated on the graph whether or not the emitter picks it, on random arms (revolute and
+//! prismatic joints, both conventions, rotors, a base and a tool): against the numeric model's
+//! energy (each link's from its centre of mass's velocity by its Jacobian, and the rotors') and
+//! its gravity torques (a Newton–Euler pass at rest), which share no code with the generator.
 
 use dh_model::NumericModel;
 use dh_model::arbitrary::robot_and_state;
 use proptest::prelude::*;
 
 use crate::derivation::Model;
-use crate::graph::{Var, VarKind};
 
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(64))]
@@ -21,11 +21,7 @@ proptest! {
         let mut model = Model::new(&spec);
         let links = model.kinetic_energy();
         let regrouped = model.kinetic_energy_regrouped();
-        let values = model.graph.evaluate(&[links, regrouped], &|v: Var| match v.kind {
-            VarKind::Q => q[v.index],
-            VarKind::Qd => qd[v.index],
-            _ => f64::NAN,
-        });
+        let values = model.values_at(&[links, regrouped], &q, &qd);
         // T is a sum of positive terms: its own size is its scale.
         let scale = want.abs().max(1e-12);
         for (name, got) in [("the spec's parameters", values[0]), ("regrouped", values[1])] {
@@ -35,16 +31,12 @@ proptest! {
             );
         }
     }
-}
-
-proptest! {
-    #![proptest_config(ProptestConfig::with_cases(64))]
 
     /// Both gradients of the potential energy (the spec's parameters and the regrouped ones)
     /// against the numeric model's gravity torques (a Newton–Euler pass at rest).
     #[test]
     fn both_potential_gradients_are_the_gravity_torques(
-        (spec, (q, _, _)) in robot_and_state(1..=7)
+        (spec, (q, qd, _)) in robot_and_state(1..=7)
     ) {
         let numeric = NumericModel::new(&spec).unwrap();
         let want = numeric.gravity_torques(&q);
@@ -53,10 +45,7 @@ proptest! {
         let own = model.gravity_from_potential();
         let regrouped = model.gravity_from_regrouped_potential();
         for (name, ids) in [("the spec's parameters", own), ("regrouped", regrouped)] {
-            let got = model.graph.evaluate(&ids, &|v: Var| match v.kind {
-                VarKind::Q => q[v.index],
-                _ => f64::NAN,
-            });
+            let got = model.values_at(&ids, &q, &qd);
             for (g, w) in got.iter().zip(want.iter()) {
                 prop_assert!((g - w).abs() <= 1e-10 * scale, "{name}: G = {got:?}, want {want}");
             }

@@ -11,15 +11,11 @@ use dh_model::{NumericModel, RobotSpec};
 use proptest::prelude::*;
 
 use crate::derivation::Model;
-use crate::graph::{Id, Var, VarKind};
+use crate::graph::Id;
 
 /// `ids` at `(q, q̇)`.
 fn evaluate(model: &Model, ids: &[Id], q: &[f64], qd: &[f64]) -> DVector<f64> {
-    DVector::from_vec(model.graph.evaluate(ids, &|v: Var| match v.kind {
-        VarKind::Q => q[v.index],
-        VarKind::Qd => qd[v.index],
-        _ => f64::NAN,
-    }))
+    DVector::from_vec(model.values_at(ids, q, qd))
 }
 
 fn check(spec: &RobotSpec, q: &[f64], qd: &[f64]) -> Result<(), TestCaseError> {

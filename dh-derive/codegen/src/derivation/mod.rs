@@ -221,3 +221,17 @@ impl Model {
         chain::homogeneous(&mut self.graph, &r, &p).to_vec()
     }
 }
+
+#[cfg(test)]
+impl Model {
+    /// `ids` evaluated at `(q, q̇)`, every other input NaN: how the derivations' tests read a
+    /// derivation whether or not the emitter picks it.
+    pub(crate) fn values_at(&self, ids: &[Id], q: &[f64], qd: &[f64]) -> Vec<f64> {
+        self.graph
+            .evaluate(ids, &|v: crate::graph::Var| match v.kind {
+                VarKind::Q => q[v.index],
+                VarKind::Qd => qd[v.index],
+                _ => f64::NAN,
+            })
+    }
+}
