@@ -301,7 +301,10 @@ fn hoisting_by(
             let (from, from_cost) = current
                 .as_ref()
                 .map_or((&compacted, &compacted_cost), |(g, c)| (g, c));
-            let (hoisted, ids) = from.0.hoisted(&from.1, taker, scale_atoms, mixed);
+            // A graph with numbers hoisting cannot scale stays as it is.
+            let Some((hoisted, ids)) = from.0.hoisted(&from.1, taker, scale_atoms, mixed) else {
+                continue;
+            };
             let candidate = hoisted.compact(&ids);
             let candidate_cost = cost(&candidate);
             if tuning::cheaper(&candidate_cost, from_cost) {

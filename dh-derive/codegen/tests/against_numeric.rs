@@ -264,6 +264,80 @@ fn a_joint_that_moves_nothing_has_no_forward_dynamics() {
     );
 }
 
+/// Legal numbers at the ends of their ranges: a last link's mass of 1.01e-320 kg (below the
+/// smallest normal number), 1e-200 kg, and a first link of the largest mass and length
+/// accepted. Hoisting a factor that small divided a coefficient by it, and the mass matrix
+/// came out NaN (found by the command-line fuzz test). Every function that is defined at
+/// such values is finite and meets the numeric model's to its absolute floor.
+#[test]
+fn extreme_legal_numbers_give_finite_values() {
+    let planar = |m1: f64, a1: f64, m3: f64| {
+        format!(
+            "name = \"edge\"\nconvention = \"standard\"\ngravity = [0.0, -9.81, 0.0]\n\
+             [[link]]\na = {a1:e}\nmass = {m1:e}\ncom = [-0.5, 0.0, 0.0]\n\
+             [[link]]\na = 1.0\nmass = 1.0\ncom = [-0.5, 0.0, 0.0]\n\
+             [[link]]\na = 1.0\nmass = {m3:e}\ncom = [-0.5, 0.0, 0.0]\n\
+             [units]\nlength = \"m\"\n"
+        )
+    };
+    let max_mass = dh_model::spec::MAX_MASS;
+    let max_length = dh_model::spec::MAX_LENGTH;
+    for (m1, a1, m3) in [
+        (1.0, 1.0, 1.01e-320),
+        (1.0, 1.0, 1e-200),
+        (max_mass, max_length, 1.01e-320),
+    ] {
+        let spec = RobotSpec::from_toml_str(&planar(m1, a1, m3)).unwrap();
+        let sym = SymbolicModel::new(&spec).expect("a valid spec");
+        let num = NumericModel::new(&spec).unwrap();
+        let (q, qd, qdd) = ([0.3, -1.1, 2.0], [0.7, -0.4, 0.2], [-0.5, 0.3, 0.9]);
+        let m = num.mass_matrix(&q);
+        let torque = max_abs(&m).max(1.0) * 10.0;
+        let what = format!("m1 = {m1:e}, a1 = {a1:e}, m3 = {m3:e}");
+        let checks = [
+            ("M", sym.mass_matrix(&q), m.clone()),
+            (
+                "C",
+                sym.coriolis_matrix(&q, &qd),
+                num.coriolis_matrix(&q, &qd),
+            ),
+            (
+                "G",
+                col(sym.gravity_torques(&q)),
+                col(num.gravity_torques(&q)),
+            ),
+            (
+                "tau",
+                col(sym.inverse_dynamics(&q, &qd, &qdd)),
+                col(num.inverse_dynamics(&q, &qd, &qdd)),
+            ),
+            (
+                "Y",
+                sym.regressor(&q, &qd, &qdd),
+                num.regressor(&q, &qd, &qdd),
+            ),
+            (
+                "∂τ/∂q",
+                sym.inverse_dynamics_derivatives(&q, &qd, &qdd).0,
+                num.inverse_dynamics_derivatives(&q, &qd, &qdd).0,
+            ),
+        ];
+        for (name, got, want) in checks {
+            assert!(
+                got.iter().all(|x| x.is_finite()),
+                "{what}: {name} is not finite: {got}"
+            );
+            close(name, &got, &want, torque).unwrap_or_else(|e| panic!("{what}: {e}"));
+        }
+        let t = sym.kinetic_energy(&q, &qd);
+        let want = num.kinetic_energy(&q, &qd);
+        assert!(
+            (t - want).abs() <= 1e-9 * want.abs().max(1.0),
+            "{what}: T {t} vs {want}"
+        );
+    }
+}
+
 #[test]
 fn an_invalid_spec_is_an_error_not_a_panic() {
     let mut spec = bundled("twolink");

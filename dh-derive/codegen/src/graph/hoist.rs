@@ -27,6 +27,25 @@ pub enum Taker {
     MostUsed,
 }
 
+/// The magnitudes a node may take as its factor: numbers a few orders of magnitude beyond
+/// any arm's masses, lengths and inertias, so that the products and quotients of a few of
+/// them with a sum's coefficients stay far from overflow and underflow. A spec with extreme
+/// values (a mass of 1e-320 kg) keeps those numbers where they are: divided by one, a
+/// coefficient became infinite, and the emitted code returned NaN.
+const HOISTABLE: std::ops::RangeInclusive<f64> = 1.0 / (1u64 << 60) as f64..=(1u64 << 60) as f64;
+
+/// Whether `k` may be hoisted ([`HOISTABLE`]).
+fn hoistable(k: f64) -> bool {
+    HOISTABLE.contains(&k.abs())
+}
+
+/// Whether a number the rebuilt graph forms from nonzero ones can stand for them: a normal
+/// number, far enough below overflow that a sum of a few of them stays finite. Where one
+/// cannot, [`Graph::hoisted`] gives up rather than emit a coefficient rounded to 0 or ∞.
+fn representable(x: f64) -> bool {
+    x.is_normal() && x.abs() <= f64::MAX / (1u64 << 32) as f64
+}
+
 /// What the uses of a node seen so far scale it by.
 #[derive(Debug, Clone, Copy, PartialEq)]
 enum Uses {
@@ -118,7 +137,9 @@ fn takes_freely(graph: &Graph, node: &Node) -> bool {
 impl Graph {
     /// A new graph computing `outputs` with every node whose uses all scale it by one number
     /// `k ≠ 1` replaced by `k` times itself; returns it and the outputs' ids in it. Each
-    /// output's value is unchanged up to rounding.
+    /// output's value is unchanged up to rounding. `None` where a coefficient of the new
+    /// graph would not be a normal number of moderate size ([`representable`]: a spec with
+    /// extreme values), so that no output is rounded to 0 or ∞.
     ///
     /// With `scale_atoms`, inputs, sines and the other atoms take numbers too (`h = k s₂`,
     /// one multiplication that the products sharing it no longer make); without, only sums
@@ -134,7 +155,7 @@ impl Graph {
         taker: Taker,
         scale_atoms: bool,
         mixed: bool,
-    ) -> (Graph, Vec<Id>) {
+    ) -> Option<(Graph, Vec<Id>)> {
         let nodes = self.reachable(outputs);
         let users = self.users(&nodes);
         let mut uses = Magnitudes::new(self.nodes.len());
@@ -151,11 +172,15 @@ impl Graph {
         let mut factor = vec![1.0; self.nodes.len()];
         for &id in nodes.iter().rev() {
             let k = match (self.node(id), uses.uses(id)) {
-                (node, Some(Uses::Scaled(k))) if takes(self, node, scale_atoms) => k,
+                (node, Some(Uses::Scaled(k))) if takes(self, node, scale_atoms) && hoistable(k) => {
+                    k
+                }
                 (node @ Node::Sum { .. }, Some(Uses::Mixed))
                     if mixed && !fixed[id.0 as usize] && takes_freely(self, node) =>
                 {
-                    most_spared(uses.of(id)).unwrap_or(1.0)
+                    most_spared(uses.of(id))
+                        .filter(|&m| hoistable(m))
+                        .unwrap_or(1.0)
                 }
                 _ => 1.0,
             };
@@ -227,6 +252,17 @@ impl Graph {
                         .filter(|f| factor_of(f) != 1.0 && is_atom(self.node(**f)))
                         .map(|f| image(&map, *f))
                         .collect();
+                    // The numbers the product will multiply together, as it will.
+                    let mut coefficient = 1.0;
+                    for &image in images.iter().filter(|i| !kept.contains(i)) {
+                        coefficient *= out.product_parts(image).0;
+                        if !representable(coefficient) {
+                            return None;
+                        }
+                    }
+                    if !representable(rest) || !representable(rest * coefficient) {
+                        return None;
+                    }
                     let p = out.product_keeping(&images, |image| kept.contains(&image));
                     out.scale(rest, p)
                 }
@@ -244,7 +280,15 @@ impl Graph {
                             (term, k * c.get() / factor_of(&t) * inner)
                         })
                         .collect();
-                    out.factored_sum(k * constant.get(), terms)
+                    // Every coefficient is nonzero (a zero one is no term): a zero here
+                    // is one rounded away.
+                    let scaled_constant = k * constant.get();
+                    if terms.iter().any(|t| !representable(t.1))
+                        || (constant.get() != 0.0 && !representable(scaled_constant))
+                    {
+                        return None;
+                    }
+                    out.factored_sum(scaled_constant, terms)
                 }
                 // What an atom uses is used unscaled: it is copied as it is, then scaled by
                 // its own factor.
@@ -257,6 +301,6 @@ impl Graph {
             map[id.0 as usize] = Some(new);
         }
         let outputs = outputs.iter().map(|&o| image(&map, o)).collect();
-        (out, outputs)
+        Some((out, outputs))
     }
 }

@@ -393,7 +393,9 @@ fn a_sum_takes_the_number_most_of_its_uses_share() {
         );
         for taker in [Taker::First, Taker::MostUsed] {
             for (mixed, want) in [(false, before), (true, after)] {
-                let (h, ids) = g.hoisted(&outputs, taker, false, mixed);
+                let (h, ids) = g
+                    .hoisted(&outputs, taker, false, mixed)
+                    .expect("moderate numbers");
                 let (h, ids) = h.compact(&ids);
                 assert_eq!(count_nodes(&h, &ids).mul, want, "{taker:?}, mixed: {mixed}");
                 for point in [[0.3, 1.2], [1.0, -0.5]] {
@@ -434,7 +436,9 @@ fn a_number_every_use_shares_is_hoisted() {
             (Taker::First, true),
             (Taker::MostUsed, true),
         ] {
-            let (h, ids) = g.hoisted(&outputs, taker, scale_atoms, false);
+            let (h, ids) = g
+                .hoisted(&outputs, taker, scale_atoms, false)
+                .expect("moderate numbers");
             let (h, ids) = h.compact(&ids);
             let after = count_nodes(&h, &ids);
             match (hoisted, taker, scale_atoms) {
@@ -486,7 +490,9 @@ fn a_sine_every_product_shares_takes_the_number() {
         // Each product's first factor, a velocity, takes the number: `k q̇₂`, `k q̇₁`.
         (Taker::First, true, 4),
     ] {
-        let (h, ids) = g.hoisted(&outputs, taker, scale_atoms, false);
+        let (h, ids) = g
+            .hoisted(&outputs, taker, scale_atoms, false)
+            .expect("moderate numbers");
         let (h, ids) = h.compact(&ids);
         assert_eq!(count_nodes(&h, &ids).mul, mul, "{taker:?} {scale_atoms}");
         // Compacted again, nothing changes: the scaled sine stays a factor.
@@ -521,7 +527,9 @@ fn a_sine_every_product_shares_takes_the_number() {
     let plus = g2.add(ks, v1);
     let (g2, outputs) = g2.compact(&[c11, c21, plus]);
     assert_eq!(count_nodes(&g2, &outputs).mul, 5);
-    let (h, ids) = g2.hoisted(&outputs, Taker::MostUsed, true, false);
+    let (h, ids) = g2
+        .hoisted(&outputs, Taker::MostUsed, true, false)
+        .expect("moderate numbers");
     let (h, ids) = h.compact(&ids);
     assert_eq!(count_nodes(&h, &ids).mul, 3);
 }
