@@ -264,11 +264,11 @@ fn a_joint_that_moves_nothing_has_no_forward_dynamics() {
     );
 }
 
-/// Legal numbers at the ends of their ranges: a last link's mass of 1.01e-320 kg (below the
+/// Legal numbers at the ends of their ranges: a last link's mass of 2.3e-308 kg (near the
 /// smallest normal number), 1e-200 kg, and a first link of the largest mass and length
-/// accepted. Hoisting a factor that small divided a coefficient by it, and the mass matrix
-/// came out NaN (found by the command-line fuzz test). Every function that is defined at
-/// such values is finite and meets the numeric model's to its absolute floor.
+/// accepted. Every function is finite and meets the numeric model's to its absolute floor. (A
+/// mass of 1.01e-320 kg, which the spec now refuses as subnormal, once made the mass matrix
+/// NaN through hoisting; `graph::tests::extreme_numbers_are_not_hoisted` holds that fix.)
 #[test]
 fn extreme_legal_numbers_give_finite_values() {
     let planar = |m1: f64, a1: f64, m3: f64| {
@@ -283,9 +283,9 @@ fn extreme_legal_numbers_give_finite_values() {
     let max_mass = dh_model::spec::MAX_MASS;
     let max_length = dh_model::spec::MAX_LENGTH;
     for (m1, a1, m3) in [
-        (1.0, 1.0, 1.01e-320),
+        (1.0, 1.0, 2.3e-308),
         (1.0, 1.0, 1e-200),
-        (max_mass, max_length, 1.01e-320),
+        (max_mass, max_length, 2.3e-308),
     ] {
         let spec = RobotSpec::from_toml_str(&planar(m1, a1, m3)).unwrap();
         let sym = SymbolicModel::new(&spec).expect("a valid spec");

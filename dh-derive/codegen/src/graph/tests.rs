@@ -410,6 +410,52 @@ fn a_sum_takes_the_number_most_of_its_uses_share() {
     }
 }
 
+/// A number too small to scale by stays where it is. `h = x y + y z` is used as `1e-300 h`
+/// twice and `1e10 h` once: taking the number most of its uses share, `h' = 1e-300 h`, left
+/// the third use to scale `h'` by 1e310, which is infinite (the command-line fuzz test found
+/// this in a mass matrix, with a mass of 1.01e-320 kg, and its value came out NaN). Every
+/// value comes out as the graph before it computed it.
+#[test]
+fn extreme_numbers_are_not_hoisted() {
+    let mut g = Graph::new();
+    let (x, y, z) = (
+        g.var(VarKind::Q, 0),
+        g.var(VarKind::Q, 1),
+        g.var(VarKind::Q, 2),
+    );
+    let h = {
+        let (a, b) = (g.mul(x, y), g.mul(y, z));
+        g.add(a, b)
+    };
+    let outputs: Vec<Id> = [(1e-300, x), (1e-300, z), (1e10, y)]
+        .into_iter()
+        .map(|(k, other)| {
+            let scaled = g.scale(k, h);
+            g.add(scaled, other)
+        })
+        .collect();
+    let (g, outputs) = g.compact(&outputs);
+    for taker in [Taker::First, Taker::MostUsed] {
+        for scale_atoms in [false, true] {
+            // Giving up is allowed; a different value is not.
+            let Some((h, ids)) = g.hoisted(&outputs, taker, scale_atoms, true) else {
+                continue;
+            };
+            let (h, ids) = h.compact(&ids);
+            for point in [[0.3, 1.2, -0.7], [1.0, -0.5, 2.0]] {
+                let input = |v: Var| point[v.index];
+                let (a, b) = (g.evaluate(&outputs, &input), h.evaluate(&ids, &input));
+                for (a, b) in a.iter().zip(&b) {
+                    assert!(
+                        (a - b).abs() <= 1e-15 * a.abs(),
+                        "{a:e} vs {b:e} ({taker:?}, atoms {scale_atoms})"
+                    );
+                }
+            }
+        }
+    }
+}
+
 /// The paper's 2R Coriolis pattern: `h = a c − b s` reaches every output through `k`.
 #[test]
 fn a_number_every_use_shares_is_hoisted() {
