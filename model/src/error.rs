@@ -105,6 +105,14 @@ pub enum Problem {
         /// The value given.
         value: f64,
     },
+    /// A nonzero number below the smallest normal `f64` in magnitude.
+    #[error(
+        "{value:e} is below the smallest normal number (2.2e-308) in magnitude: computed with, it keeps few of its digits and its reciprocal overflows; accepted: 0, or a magnitude of at least 2.2e-308"
+    )]
+    Subnormal {
+        /// The value given.
+        value: f64,
+    },
     /// A mass below zero.
     #[error("negative mass {kilograms} kg; accepted: a mass >= 0 (0 or omitted: a massless link)")]
     NegativeMass {

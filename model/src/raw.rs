@@ -245,9 +245,9 @@ impl<S: Clone> Parser<S> {
     fn number(&mut self, place: Place, raw: &Raw<S>) -> Option<f64> {
         match raw.value {
             RawValue::Invalid => None,
-            RawValue::Number(v) if v.is_finite() => Some(v),
+            RawValue::Number(v) if crate::spec::usable(v) => Some(v),
             RawValue::Number(value) => {
-                self.report(place, Problem::NonFinite { value }, &raw.span);
+                self.report(place, crate::spec::unusable(value), &raw.span);
                 None
             }
             ref other => {

@@ -214,9 +214,10 @@ impl RobotSpec {
         Ok(ValidSpec(self))
     }
 
-    /// Checks the physics of a description: every number finite, masses non-negative,
-    /// inertias positive semi-definite and within the triangle inequalities, no constant that
-    /// the joint would ignore, plausible centres of mass, ordered limits, at least one link.
+    /// Checks the physics of a description: every number finite and not subnormal, masses
+    /// non-negative, inertias positive semi-definite and within the triangle inequalities, no
+    /// constant that the joint would ignore, plausible centres of mass, ordered limits, at
+    /// least one link.
     ///
     /// Returns every problem found, each with the place it concerns.
     ///
@@ -249,8 +250,8 @@ impl RobotSpec {
                 },
             ));
         }
-        if let Some(&value) = self.gravity.iter().find(|g| !g.is_finite()) {
-            problems.push((Place::top("gravity"), Problem::NonFinite { value }));
+        if let Some(&value) = self.gravity.iter().find(|g| !usable(**g)) {
+            problems.push((Place::top("gravity"), unusable(value)));
         } else if self.gravity.norm() > MAX_GRAVITY {
             problems.push((
                 Place::top("gravity"),
@@ -451,10 +452,27 @@ fn check_numbers(index: usize, link: &LinkSpec, problems: &mut Vec<(Place, Probl
     }
 }
 
+/// Whether a number can be computed with: finite, and zero or normal. A subnormal number
+/// (nonzero, below `f64::MIN_POSITIVE`, 2.2e-308, in magnitude) keeps few of its digits
+/// through arithmetic and its reciprocal overflows: a last link of 1e-320 kg made the inverse
+/// mass matrix infinite and its products NaN.
+pub(crate) fn usable(value: f64) -> bool {
+    value.is_finite() && !value.is_subnormal()
+}
+
+/// What is wrong with a number that is not [`usable`].
+pub(crate) fn unusable(value: f64) -> Problem {
+    if value.is_finite() {
+        Problem::Subnormal { value }
+    } else {
+        Problem::NonFinite { value }
+    }
+}
+
 /// A placement's numbers: finite, and its offset within [`MAX_LENGTH`].
 fn check_placement(table: &'static str, p: &Placement, problems: &mut Vec<(Place, Problem)>) {
-    if let Some(&value) = p.xyz.iter().find(|v| !v.is_finite()) {
-        problems.push((Place::table(table, "xyz"), Problem::NonFinite { value }));
+    if let Some(&value) = p.xyz.iter().find(|v| !usable(**v)) {
+        problems.push((Place::table(table, "xyz"), unusable(value)));
     } else if let Some(&value) = p.xyz.iter().find(|v| v.abs() > MAX_LENGTH) {
         problems.push((
             Place::table(table, "xyz"),
@@ -466,8 +484,8 @@ fn check_placement(table: &'static str, p: &Placement, problems: &mut Vec<(Place
             },
         ));
     }
-    if let Some(&value) = p.rpy.iter().find(|v| !v.is_finite()) {
-        problems.push((Place::table(table, "rpy"), Problem::NonFinite { value }));
+    if let Some(&value) = p.rpy.iter().find(|v| !usable(**v)) {
+        problems.push((Place::table(table, "rpy"), unusable(value)));
     }
 }
 
@@ -492,8 +510,8 @@ fn validate_link(
     ];
     let mut finite = true;
     for (key, value) in scalars {
-        if !value.is_finite() {
-            problems.push((place(key), Problem::NonFinite { value }));
+        if !usable(value) {
+            problems.push((place(key), unusable(value)));
             finite = false;
         }
     }
@@ -501,15 +519,15 @@ fn validate_link(
         ("com", link.com.as_slice().to_vec()),
         ("inertia", inertia_entries(&link.inertia).to_vec()),
     ] {
-        if let Some(value) = values.iter().copied().find(|v| !v.is_finite()) {
-            problems.push((place(key), Problem::NonFinite { value }));
+        if let Some(value) = values.iter().copied().find(|v| !usable(*v)) {
+            problems.push((place(key), unusable(value)));
             finite = false;
         }
     }
     if let Some((lower, upper)) = link.limits {
-        if !lower.is_finite() || !upper.is_finite() {
-            let value = if lower.is_finite() { upper } else { lower };
-            problems.push((place("limits"), Problem::NonFinite { value }));
+        if !usable(lower) || !usable(upper) {
+            let value = if usable(lower) { upper } else { lower };
+            problems.push((place("limits"), unusable(value)));
         } else if lower > upper {
             problems.push((place("limits"), Problem::LimitsOutOfOrder { lower, upper }));
         }

@@ -103,6 +103,33 @@ fn non_finite_number() {
     );
 }
 
+/// A subnormal number (nonzero, below 2.2e-308 in magnitude) is refused, where it is read and
+/// where a description built in code is validated: a last link of 1.01e-320 kg made the
+/// inverse mass matrix infinite and its products NaN.
+#[test]
+fn subnormal_number() {
+    let p = assert_message(
+        &BASE.replace("mass = 1.0", "mass = 1.01e-320"),
+        &[
+            "<spec>:7:8: link 1, key `mass`: 1.01e-320 is below the smallest normal number (2.2e-308)",
+            "accepted: 0, or a magnitude of at least 2.2e-308",
+        ],
+    );
+    assert_eq!(p, Problem::Subnormal { value: 1.01e-320 });
+    assert_message(
+        &BASE.replace("com = [0.25, 0.0, 0.0]", "com = [0.25, -4e-310, 0.0]"),
+        &["key `com`: -4e-310 is below the smallest normal number"],
+    );
+    // The smallest normal number itself is accepted.
+    RobotSpec::from_toml_str(&BASE.replace("mass = 1.0", "mass = 2.2250738585072014e-308"))
+        .unwrap();
+    let mut spec = RobotSpec::from_toml_str(BASE).unwrap();
+    spec.gravity[0] = 5e-324;
+    let problems = spec.validate().unwrap_err();
+    assert_eq!(problems[0].place.to_string(), "key `gravity`");
+    assert_eq!(problems[0].problem, Problem::Subnormal { value: 5e-324 });
+}
+
 #[test]
 fn negative_mass() {
     let p = assert_message(
