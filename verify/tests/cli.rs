@@ -187,6 +187,25 @@ fn progress_is_a_line_per_robot_off_a_terminal() {
     assert!(err.contains("checking planar-3r: 5 states"), "{err}");
 }
 
+/// A link far lighter than the rest (1e-20 kg beside 1 kg) is a regular model, not a
+/// degenerate one: the judge once took its joint's exact `M_jj` for rounding of the arm's
+/// largest entry, called the joint one that moves nothing, and failed every state at which
+/// the generated forward dynamics had its (right) result.
+#[test]
+fn a_light_link_is_regular() {
+    let path = temp_file(
+        "light.toml",
+        "name = \"light\"\nconvention = \"standard\"\ngravity = [0.0, -9.81, 0.0]\n\
+         [[link]]\na = 1.0\nmass = 1.0\ncom = [-0.5, 0.0, 0.0]\n\
+         [[link]]\na = 1.0\nmass = 1.0\ncom = [-0.5, 0.0, 0.0]\n\
+         [[link]]\na = 1.0\nmass = 1e-20\ncom = [-0.5, 0.0, 0.0]\n",
+    );
+    let (code, out, err) = dh_verify(&["check", path.to_str().unwrap(), "--cases", "20"]);
+    assert_eq!(code, 0, "{out}{err}");
+    assert!(!err.contains("note:"), "{err}");
+    assert!(out.contains("all hold"), "{out}");
+}
+
 /// A legal but degenerate model (the toolbox's UR5 as shipped: its last link is a point mass
 /// on joint 6's axis, so M is singular everywhere) is explained once and not a failure: the
 /// properties that still apply hold, and forward dynamics is None.

@@ -56,11 +56,11 @@ impl NumericModel {
                 })
                 .collect();
             let m = self.mass_matrix(&q);
-            let scale = (0..n).map(|i| m[(i, i)].abs()).fold(0.0, f64::max);
+            let sizes = self.mass_matrix_term_sizes(&q);
             for (j, nothing) in moves_nothing.iter_mut().enumerate() {
-                *nothing &= m[(j, j)].abs() <= super::ldlt::ROUNDING * scale;
+                *nothing &= m[(j, j)].abs() <= super::ldlt::ROUNDING * sizes[j];
             }
-            match super::ldlt::factor(&m) {
+            match super::ldlt::factor(&m, &sizes) {
                 // Regular here: not singular everywhere.
                 Ok(_) => return None,
                 Err(j) => first_failing.push(j),
@@ -99,6 +99,26 @@ mod tests {
                 .starts_with("joint 2 moves no mass and no inertia")
         );
         assert!(d.to_string().contains("forward dynamics is always None"));
+    }
+
+    /// A last link of 1e-20 kg beside links of 1 kg: its joint's `M_jj` is 1e-20 of the
+    /// others', far below their rounding, but exact. Taken for rounding of the arm's largest
+    /// entry, it made the model "move no mass", and `dh-verify check` failed every state
+    /// where the generated forward dynamics (rightly) had a result.
+    #[test]
+    fn a_light_last_link_is_not_degenerate() {
+        for mass in ["1e-20", "1e-200"] {
+            let m = model(&format!(
+                "name = \"light\"\nconvention = \"standard\"\ngravity = [0.0, -9.81, 0.0]\n\
+                 [[link]]\na = 1.0\nmass = 1.0\ncom = [-0.5, 0.0, 0.0]\n\
+                 [[link]]\na = 1.0\nmass = {mass}\ncom = [-0.5, 0.0, 0.0]\n"
+            ));
+            assert_eq!(m.degeneracy(), None, "mass {mass}");
+            assert!(
+                m.forward_dynamics(&[0.3, 1.1], &[0.0, 0.0], &[0.0, 0.0])
+                    .is_ok()
+            );
+        }
     }
 
     #[test]

@@ -96,7 +96,8 @@ impl NumericModel {
         // Where `M⁻¹` exists is the factorisation's rule; its value is nalgebra's LU inverse,
         // another route than the generated code's `L D Lᵀ`.
         let m = self.mass_matrix(q);
-        ldlt::factor(&m).map_err(|_| ModelError::SingularMassMatrix)?;
+        let sizes = self.mass_matrix_term_sizes(q);
+        ldlt::factor(&m, &sizes).map_err(|_| ModelError::SingularMassMatrix)?;
         let inverse = m
             .clone()
             .try_inverse()
@@ -114,7 +115,7 @@ impl NumericModel {
             let h = VELOCITY_STEP;
             let at = |v: &[f64]| {
                 let bias = self.inverse_dynamics(q, v, &zeros) - self.coulomb_torques(v) + &held;
-                ldlt::solve(&m, &(&tau - bias)).ok_or(ModelError::SingularMassMatrix)
+                ldlt::solve(&m, &(&tau - bias), &sizes).ok_or(ModelError::SingularMassMatrix)
             };
             let (p, m) = (at(&moved(qd, j, h))?, at(&moved(qd, j, -h))?);
             dqd.set_column(j, &((p - m) / (2.0 * h)));

@@ -18,6 +18,7 @@ pub mod lagrangian;
 mod ldlt;
 pub mod regressor;
 pub mod rnea;
+mod rounding;
 
 use nalgebra::{DMatrix, DVector, Matrix4, Vector3};
 
@@ -212,6 +213,7 @@ impl NumericModel {
         ldlt::solve(
             &self.mass_matrix(q),
             &(DVector::from_column_slice(tau) - bias),
+            &self.mass_matrix_term_sizes(q),
         )
         .ok_or(ModelError::SingularMassMatrix)
     }
