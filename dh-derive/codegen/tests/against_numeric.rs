@@ -218,6 +218,31 @@ proptest! {
     }
 }
 
+// A light last link (its mass, inertia and rotor 1e-20 of a random arm's): the arm is not
+// degenerate, and the judge and the code agree on whether forward dynamics exists. The judge
+// once took that joint's exact `M_jj` for rounding of the arm's largest entry and called the
+// arm degenerate.
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(24))]
+    #[test]
+    fn a_light_last_link_keeps_forward_dynamics((spec, (q, qd, qdd)) in robot_and_state(2..=4)) {
+        let regular = NumericModel::new(&spec).unwrap().degeneracy().is_none();
+        prop_assume!(regular);
+        let mut spec = spec;
+        let last = spec.links.last_mut().unwrap();
+        last.mass *= 1e-20;
+        last.inertia *= 1e-20;
+        last.armature *= 1e-20;
+        let sym = SymbolicModel::new(&spec).expect("a valid spec");
+        let num = NumericModel::new(&spec).unwrap();
+        prop_assert_eq!(num.degeneracy(), None);
+        let tau = num.inverse_dynamics(&q, &qd, &qdd);
+        let by_judge = num.forward_dynamics(&q, &qd, tau.as_slice());
+        let by_code = sym.forward_dynamics(&q, &qd, tau.as_slice());
+        prop_assert_eq!(by_judge.is_ok(), by_code.is_some(), "M = {}", num.mass_matrix(&q));
+    }
+}
+
 /// Two joint axes 0.0009 rad from parallel: the base parameters' combinations `K` then have
 /// true terms of 1e-10 to 1e-9 of their columns' size, which `M(β)` needs to meet `M` to 1e-9.
 /// When they were taken for rounding and dropped, `M(β)` missed by 2.6e-9 (found by the random
