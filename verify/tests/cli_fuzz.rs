@@ -1,6 +1,7 @@
 //! The command line under hostile files: mutations of valid descriptions through `check`,
 //! `ops` and `expand`, and mutations of a valid log through `identify`, each exit 0, 1 or 2
-//! within a time bound, never a panic. The log reader also takes arbitrary text in-process.
+//! within a time bound, never a panic; `check` never 1 (a description it accepts, its code
+//! holds). The log reader also takes arbitrary text in-process.
 //! Bounded in cases and size so that it runs in CI in well under a minute.
 
 mod common;
@@ -138,7 +139,9 @@ fn scratch(name: &str, text: &str) -> String {
     path.display().to_string()
 }
 
-fn exits_cleanly(args: &[&str]) -> Result<(), TestCaseError> {
+/// Runs `dh-verify args`: no panic, exit 0, 1 or 2, a reason given with 2; its exit code
+/// and standard error.
+fn exits_cleanly(args: &[&str]) -> Result<(i32, String), TestCaseError> {
     let (code, err) = run_bounded(args)?;
     prop_assert!(!err.contains("panicked"), "{args:?} panicked: {err}");
     prop_assert!((0..=2).contains(&code), "{args:?}: exit {code}: {err}");
@@ -148,7 +151,7 @@ fn exits_cleanly(args: &[&str]) -> Result<(), TestCaseError> {
             "{args:?}: exit 2 without saying why"
         );
     }
-    Ok(())
+    Ok((code, err))
 }
 
 proptest! {
@@ -159,7 +162,10 @@ proptest! {
         text in (0..SPECS.len()).prop_flat_map(|k| mutate(SPECS[k].to_string()))
     ) {
         let path = scratch("spec.toml", &text);
-        exits_cleanly(&["check", &path, "--cases", "2"])?;
+        // A description is refused (2) or its code holds (0): a failure (1) on one that was
+        // accepted is a defect of the code or of the judge (a 1e-20 kg link was one).
+        let (code, err) = exits_cleanly(&["check", &path, "--cases", "2"])?;
+        prop_assert_ne!(code, 1, "check failed an accepted description: {}\n{}", err, text);
         exits_cleanly(&["ops", &path])?;
         exits_cleanly(&["expand", &path])?;
     }
