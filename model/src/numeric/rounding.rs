@@ -10,9 +10,9 @@ impl NumericModel {
     /// For each joint `j`, a bound on the terms its `M_jj` is computed from: its armature, and
     /// over the links it carries (`k ≥ j`) each one's mass times the square of the farthest
     /// of their centres of mass and frame origins from the frame origin `j`'s axis passes
-    /// through, plus its inertia's trace (for a prismatic joint, the masses alone). Newton–Euler moves those links' forces
-    /// between those frames, so the numeric `M_jj` is exact to a few units of rounding of
-    /// this size. The generated `M_jj`, derived symbolically, is exactly zero where the joint
+    /// through, plus its inertia's trace (for a prismatic joint, the masses alone).
+    /// Newton–Euler moves those links' forces between those frames, so the numeric `M_jj` is
+    /// exact to a few units of rounding of this size. The generated `M_jj`, derived symbolically, is exactly zero where the joint
     /// moves nothing; this one is rounding of this size there, however light the links are
     /// beside the rest of the arm.
     pub(crate) fn mass_matrix_term_sizes(&self, q: &[f64]) -> Vec<f64> {
